@@ -45,14 +45,14 @@ void BM_Linearize(benchmark::State& state) {
   const auto& s = setup();
   const PlantParameters plant = s.model.at(0.3, 0.3);
   const Trim trim = trim_aircraft(plant, s.point).trim;
-  for (auto _ : state) benchmark::DoNotOptimize(linearize(plant, s.point, trim));
+  for (auto _ : state) benchmark::DoNotOptimize(linearize_aircraft(plant, s.point, trim));
 }
 BENCHMARK(BM_Linearize);
 
 void BM_ModeIdentification(benchmark::State& state) {
   const auto& s = setup();
   const PlantParameters plant = s.model.at(0.3, 0.3);
-  const StateSpace model = linearize(plant, s.point, trim_aircraft(plant, s.point).trim);
+  const AircraftLinearModel model = linearize_aircraft(plant, s.point, trim_aircraft(plant, s.point).trim);
   for (auto _ : state) benchmark::DoNotOptimize(identify_modes(model.A));
 }
 BENCHMARK(BM_ModeIdentification);

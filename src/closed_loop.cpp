@@ -55,9 +55,17 @@ void check_aircraft(const StateSpace& aircraft) {
   }
 }
 
-Assembly assemble(const StateSpace& aircraft, const ControllerSpec& controller,
-                  const Gains& gains) {
+// The aircraft's A (4 x 4) and B (4 x 2) of a general StateSpace, checked.
+AircraftLinearModel aircraft_matrices(const StateSpace& aircraft) {
   check_aircraft(aircraft);
+  AircraftLinearModel m;
+  m.A = aircraft.A;
+  m.B = aircraft.B;
+  return m;
+}
+
+Assembly assemble(const AircraftLinearModel& aircraft, const ControllerSpec& controller,
+                  const Gains& gains) {
   Assembly a;
   const ClosedLoopLayout& L = a.layout = closed_loop_layout(controller);
   const int n = L.states, m = L.inputs;
@@ -377,11 +385,21 @@ ClosedLoopLayout closed_loop_layout(const ControllerSpec& controller) {
 
 StateSpace closed_loop_system(const StateSpace& aircraft, const ControllerSpec& controller,
                               const Gains& gains) {
+  return system_of(assemble(aircraft_matrices(aircraft), controller, gains));
+}
+
+StateSpace closed_loop_system(const AircraftLinearModel& aircraft,
+                              const ControllerSpec& controller, const Gains& gains) {
   return system_of(assemble(aircraft, controller, gains));
 }
 
 LoopTransfer loop_at_actuator_input(const StateSpace& aircraft, const ControllerSpec& controller,
                                     const Gains& gains) {
+  return loop_at_actuator_input(aircraft_matrices(aircraft), controller, gains);
+}
+
+LoopTransfer loop_at_actuator_input(const AircraftLinearModel& aircraft,
+                                    const ControllerSpec& controller, const Gains& gains) {
   const Assembly a = assemble(aircraft, controller, gains);
   // Negative-feedback convention: w = -c z closes the loop, so c = -K.
   return LoopTransfer{a.A_open, a.b, -a.K};

@@ -434,7 +434,7 @@ CandidateEvaluation evaluate(const AircraftModel& model, const DesignOptions& o,
   }
   e.trimmed = true;
   // The open-loop kernel without the open-loop modes (evaluate_open_loop's steps otherwise).
-  open.model = linearize(open.plant, open.point, open.trim.trim);
+  open.model = linearize_aircraft(open.plant, open.point, open.trim.trim);
   const double V = open.point.speed_m_s;
   const double dynamic_pressure = 0.5 * open.point.density_kg_m3 * V * V;
   open.n_alpha_g_per_rad = load_factor_per_alpha(dynamic_pressure, open.plant.aircraft.wing_area_m2,
@@ -847,11 +847,11 @@ void explain_failure(DesignResult& r, const DesignOptions& o) {
       if (failed && (!worst || c->margin < worst->margin)) worst = c;
     }
     if (worst) {
-      r.failed_requirement = e.level1 ? "required_margin" : worst->name;
+      r.failed_requirement = e.level1 ? "required_margin" : std::string(worst->name);
       r.failed_requirement_text =
-          e.level1 ? worst->name + format(" margin >= %.3g (design.required_margin); best %.4g",
+          e.level1 ? std::string(worst->name) + format(" margin >= %.3g (design.required_margin); best %.4g",
                                           o.required_margin, worst->margin)
-                   : worst->requirement + format("; best %.4g (Level %.0f)", worst->value,
+                   : worst->requirement() + format("; best %.4g (Level %.0f)", worst->value,
                                                  static_cast<double>(worst->level));
       return;
     }
@@ -869,7 +869,7 @@ void explain_failure(DesignResult& r, const DesignOptions& o) {
 std::string limiting_name(const CandidateEvaluation& e, const ClosedLoopResult& cl,
                           const DesignOptions& o) {
   if (!e.trimmed) return "trim";
-  std::string name = cl.qualities.limiting;
+  std::string name(cl.qualities.limiting);
   double smallest = e.quality_margin;
   if (e.decay_margin < smallest) {
     smallest = e.decay_margin;

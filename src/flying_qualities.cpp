@@ -16,6 +16,21 @@ std::vector<const QualityCheck*> FlyingQualities::required() const {
   return checks;
 }
 
+std::string QualityCheck::requirement() const {
+  if (symbol.empty()) return {};
+  char buffer[160];
+  if (std::isinf(level1_max)) {
+    std::snprintf(buffer, sizeof buffer, "%.*s >= %.3g%.*s (MIL-F-8785C %.*s)",
+                  int(symbol.size()), symbol.data(), level1_min, int(unit.size()), unit.data(),
+                  int(clause.size()), clause.data());
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.*s in [%.3g, %.3g]%.*s (MIL-F-8785C %.*s)",
+                  int(symbol.size()), symbol.data(), level1_min, level1_max, int(unit.size()),
+                  unit.data(), int(clause.size()), clause.data());
+  }
+  return buffer;
+}
+
 double load_factor_per_alpha(double dynamic_pressure_Pa, double wing_area_m2,
                              double CL_alpha_per_rad, double weight_N) {
   return dynamic_pressure_Pa * wing_area_m2 * CL_alpha_per_rad / weight_N;
@@ -26,29 +41,6 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // The margin given to a quantity that cannot be assessed (mode missing or unstable).
 constexpr double kMissingMargin = -10.0;
-
-// The requirement text, e.g. "zeta_sp in [0.3, 2] (MIL-F-8785C 3.2.2.1.2)". Formatted once
-// per distinct band and cached: the search loops assess millions of points.
-std::string band(const char* name, double lo, double hi, const char* unit, const char* clause) {
-  struct Entry {
-    const char* name;
-    double lo, hi;
-    std::string text;
-  };
-  thread_local std::vector<Entry> cache;
-  for (const Entry& e : cache) {
-    if (e.name == name && e.lo == lo && e.hi == hi) return e.text;
-  }
-  char buffer[160];
-  if (std::isinf(hi)) {
-    std::snprintf(buffer, sizeof buffer, "%s >= %.3g%s (MIL-F-8785C %s)", name, lo, unit, clause);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%s in [%.3g, %.3g]%s (MIL-F-8785C %s)", name, lo, hi,
-                  unit, clause);
-  }
-  cache.push_back({name, lo, hi, buffer});
-  return buffer;
-}
 
 // Signed normalised distance into [lo, hi]: min((x-lo)/lo, (hi-x)/hi); one-sided when hi = inf.
 double band_margin(double x, double lo, double hi) {
@@ -70,7 +62,8 @@ QualityCheck phugoid_check(const Mode& mode) {
   c.name = "phugoid_damping";
   c.level1_min = 0.04;
   c.level1_max = kInfinity;
-  c.requirement = band("zeta_p", 0.04, kInfinity, "", "3.2.1.2");
+  c.symbol = "zeta_p";
+  c.clause = "3.2.1.2";
   if (!mode.found) {
     c.level = kWorseThanLevel3;
     c.margin = kMissingMargin;
@@ -99,7 +92,8 @@ QualityCheck short_period_damping_check(const Mode& mode, FlightCategory categor
   c.name = "short_period_damping";
   c.level1_min = l1_min;
   c.level1_max = l1_max;
-  c.requirement = band("zeta_sp", l1_min, l1_max, "", "3.2.2.1.2");
+  c.symbol = "zeta_sp";
+  c.clause = "3.2.2.1.2";
   if (!mode.found) {
     c.level = kWorseThanLevel3;
     c.margin = kMissingMargin;
@@ -134,7 +128,9 @@ QualityCheck cap_check(const Mode& mode, double n_alpha, FlightCategory category
   c.name = "cap";
   c.level1_min = l1_min;
   c.level1_max = l1_max;
-  c.requirement = band("CAP", l1_min, l1_max, " g^-1 s^-2", "3.2.2.1.1, figures 1-3");
+  c.symbol = "CAP";
+  c.unit = " g^-1 s^-2";
+  c.clause = "3.2.2.1.1, figures 1-3";
   if (!mode.found || !mode.stable || !(n_alpha > 0.0)) {
     c.level = kWorseThanLevel3;
     c.margin = kMissingMargin;
@@ -170,7 +166,9 @@ QualityCheck frequency_check(const Mode& mode, FlightCategory category,
     c.required = false;  // category B sets no minimum frequency
   }
   if (!c.required) return c;
-  c.requirement = band("wn_sp", c.level1_min, kInfinity, " rad/s", "3.2.2.1.1, figures 1 and 3");
+  c.symbol = "wn_sp";
+  c.unit = " rad/s";
+  c.clause = "3.2.2.1.1, figures 1 and 3";
   if (!mode.found) {
     c.level = kWorseThanLevel3;
     c.margin = kMissingMargin;
@@ -193,7 +191,9 @@ FlyingQualities assess_flying_qualities(const ModeAnalysis& modes, double n_alph
   q.short_period_frequency = frequency_check(modes.short_period, category, aircraft_class);
   q.level = 1;
   q.margin = kInfinity;
-  for (const QualityCheck* c : q.required()) {
+  for (const QualityCheck* c :
+       {&q.phugoid_damping, &q.short_period_damping, &q.cap, &q.short_period_frequency}) {
+    if (!c->required) continue;
     q.level = std::max(q.level, c->level);
     if (c->margin < q.margin) {
       q.margin = c->margin;

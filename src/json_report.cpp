@@ -48,7 +48,7 @@ json mode_json(const Mode& mode) {
 json quality_json(const QualityCheck& check) {
   return {{"value", number(check.value)},         {"level", check.level},
           {"margin", number(check.margin)},       {"required", check.required},
-          {"requirement", check.requirement},     {"level1_min", number(check.level1_min)},
+          {"requirement", check.requirement()},     {"level1_min", number(check.level1_min)},
           {"level1_max", number(check.level1_max)}};
 }
 
@@ -119,13 +119,14 @@ json open_loop_json(const OpenLoopResult& r) {
     out["trim"]["message"] = r.trim.message;
     return out;
   }
-  out["state_space"] = {{"states", r.model.states},
-                        {"inputs", r.model.inputs},
-                        {"outputs", r.model.outputs},
-                        {"A", matrix_json(r.model.A)},
-                        {"B", matrix_json(r.model.B)},
-                        {"C", matrix_json(r.model.C)},
-                        {"D", matrix_json(r.model.D)}};
+  const StateSpace model = r.model.state_space();
+  out["state_space"] = {{"states", model.states},
+                        {"inputs", model.inputs},
+                        {"outputs", model.outputs},
+                        {"A", matrix_json(model.A)},
+                        {"B", matrix_json(model.B)},
+                        {"C", matrix_json(model.C)},
+                        {"D", matrix_json(model.D)}};
   out["eigenvalues"] = eigenvalues_json(r.modes.eigenvalues);
   json phugoid = mode_json(r.modes.phugoid);
   phugoid["level"] = r.qualities.phugoid_damping.level;

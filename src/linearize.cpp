@@ -14,8 +14,8 @@ namespace {
 using Jet10 = ceres::Jet<double, 10>;  // derivative slots: xdot 0-3, x 4-7, u 8-9
 }
 
-StateSpace linearize(const PlantParameters& plant, const OperatingPoint& point,
-                     const Trim& trim) {
+AircraftLinearModel linearize_aircraft(const PlantParameters& plant, const OperatingPoint& point,
+                                       const Trim& trim) {
   const std::array<Jet10, 4> xdot{Jet10(0.0, 0), Jet10(0.0, 1), Jet10(0.0, 2), Jet10(0.0, 3)};
   const std::array<Jet10, 4> x{Jet10(point.speed_m_s, 4), Jet10(trim.alpha_rad, 5),
                                Jet10(0.0, 6), Jet10(trim.theta_rad, 7)};
@@ -30,14 +30,14 @@ StateSpace linearize(const PlantParameters& plant, const OperatingPoint& point,
     Fx.row(i) = r[i].v.segment<4>(4).transpose();
     Fu.row(i) = r[i].v.segment<2>(8).transpose();
   }
-  const auto E_lu = E.partialPivLu();
-  StateSpace model;
-  model.A = -E_lu.solve(Fx);
-  model.B = -E_lu.solve(Fu);
+  // E is the (well-conditioned, nearly diagonal) mass matrix of the state derivatives: the
+  // closed-form 4 x 4 inverse is exact enough and far cheaper than a general LU solve.
+  const Eigen::Matrix4d E_inverse = E.inverse();
+  AircraftLinearModel model;
+  model.A.noalias() = -E_inverse * Fx;
+  model.B.noalias() = -E_inverse * Fu;
 
   // Outputs [V, alpha, q, theta, gamma, nz].
-  model.C = Eigen::MatrixXd::Zero(6, 4);
-  model.D = Eigen::MatrixXd::Zero(6, 2);
   model.C.topLeftCorner<4, 4>().setIdentity();
   model.C(4, kTheta) = 1.0;
   model.C(4, kAlpha) = -1.0;
@@ -46,13 +46,16 @@ StateSpace linearize(const PlantParameters& plant, const OperatingPoint& point,
   model.C.row(5) = k * (model.C.row(kQ) - model.A.row(kAlpha)) -
                    std::sin(point.flight_path_rad) * model.C.row(4);
   model.D.row(5) = -k * model.B.row(kAlpha);
-  model.states = {"V", "alpha", "q", "theta"};
-  model.inputs = {"elevator", "throttle"};
-  model.outputs = {"V", "alpha", "q", "theta", "gamma", "nz"};
   return model;
 }
 
-StabilityDerivatives stability_derivatives(const StateSpace& model, const PlantParameters& plant,
+StateSpace linearize(const PlantParameters& plant, const OperatingPoint& point,
+                     const Trim& trim) {
+  return linearize_aircraft(plant, point, trim).state_space();
+}
+
+StabilityDerivatives stability_derivatives(const AircraftLinearModel& model,
+                                           const PlantParameters& plant,
                                            const OperatingPoint& point) {
   const auto& A = model.A;
   const auto& B = model.B;

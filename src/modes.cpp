@@ -1,12 +1,15 @@
 #include "morphfq/modes.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
-#include <array>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "complex_magnitude.hpp"
 #include "morphfq/polynomial.hpp"
 #include "morphfq/units.hpp"
 
@@ -18,10 +21,10 @@ Mode mode_from_roots(std::complex<double> s1, std::complex<double> s2) {
   if (s1.imag() < s2.imag()) std::swap(s1, s2);
   m.root1 = s1;
   m.root2 = s2;
-  const double imag_tol = 1e-9 * std::max(1.0, std::abs(s1));
+  const double imag_tol = 1e-9 * std::max(1.0, magnitude(s1));
   m.oscillatory = std::abs(s1.imag()) > imag_tol;
   if (m.oscillatory) {
-    m.wn_rad_s = std::abs(s1);
+    m.wn_rad_s = magnitude(s1);
     m.zeta = -s1.real() / m.wn_rad_s;
     m.damped_frequency_rad_s = std::abs(s1.imag());
     m.period_s = 2.0 * kPi / m.damped_frequency_rad_s;
@@ -48,10 +51,12 @@ struct Candidate {
   double sp = 0.0, ph = 0.0;
 };
 
-constexpr int kMaxStates = 12;
+constexpr int kMaxStates = kMaxModeStates;
 constexpr int kMaxCandidates = kMaxStates * (kMaxStates - 1) / 2;
 
-bool is_real(std::complex<double> s) { return std::abs(s.imag()) <= 1e-9 * std::max(1.0, std::abs(s)); }
+bool is_real(std::complex<double> s) {
+  return std::abs(s.imag()) <= 1e-9 * std::max(1.0, magnitude(s));
+}
 
 // Names the short period and the phugoid among the eigenvalues from their participation
 // shares in (alpha, q) and (V, theta).
@@ -69,7 +74,7 @@ void assign_modes(const std::array<double, kMaxStates>& sp_share,
     double best_distance = std::numeric_limits<double>::infinity();
     for (int j = 0; j < n; ++j) {
       if (j == i || paired[j] || ev[j].imag() >= 0.0) continue;
-      const double distance = std::abs(ev[j] - std::conj(ev[i]));
+      const double distance = magnitude(ev[j] - std::conj(ev[i]));
       if (distance < best_distance) {
         best_distance = distance;
         best = j;
@@ -117,7 +122,7 @@ void assign_modes(const std::array<double, kMaxStates>& sp_share,
 // The work of identify_modes with matrices of compile-time size N (Eigen::Dynamic for any
 // other size): fixed sizes keep the hot path of the searches free of heap allocation.
 template <int N>
-ModeAnalysis identify_modes_sized(const Eigen::MatrixXd& A_in) {
+ModeAnalysis identify_modes_sized(const Eigen::Ref<const Eigen::MatrixXd>& A_in) {
   using Matrix = Eigen::Matrix<double, N, N>;
   using ComplexMatrix = Eigen::Matrix<std::complex<double>, N, N>;
   ModeAnalysis result;
@@ -127,7 +132,7 @@ ModeAnalysis identify_modes_sized(const Eigen::MatrixXd& A_in) {
   result.eigenvalues = solver.eigenvalues();
   result.max_real_part = result.eigenvalues.real().maxCoeff();
   result.stable = result.max_real_part < 0.0;
-  if (n < 4 || n > kMaxStates) return result;
+  if (n < 4) return result;
 
   const ComplexMatrix right = solver.eigenvectors();
   const ComplexMatrix left = right.inverse();  // rows are left eigenvectors
@@ -137,7 +142,7 @@ ModeAnalysis identify_modes_sized(const Eigen::MatrixXd& A_in) {
   for (int i = 0; i < n; ++i) {
     double total = 0.0, p[kMaxStates];
     for (int k = 0; k < n; ++k) {
-      p[k] = std::abs(left(i, k) * right(k, i));
+      p[k] = magnitude(left(i, k) * right(k, i));
       total += p[k];
     }
     if (!(total > 0.0) || !std::isfinite(total)) total = 1.0;
@@ -153,8 +158,7 @@ ModeAnalysis identify_modes_sized(const Eigen::MatrixXd& A_in) {
 // characteristic quartic, and participation factors from the adjugate,
 // p_ki = det(s_i I - A_(k)) / p'(s_i), where A_(k) drops row and column k. Returns false
 // (nothing assigned) for a repeated root, where p'(s_i) vanishes.
-bool identify_modes_quartic(const Eigen::MatrixXd& A_in, ModeAnalysis& result) {
-  const Eigen::Matrix4d A = A_in;
+bool identify_modes_quartic(const Eigen::Matrix4d& A, ModeAnalysis& result) {
   // Faddeev-LeVerrier for det(sI - A) = s^4 + c3 s^3 + c2 s^2 + c1 s + c0.
   const double c3 = -A.trace();
   const Eigen::Matrix4d M2 = A + c3 * Eigen::Matrix4d::Identity();
@@ -181,16 +185,18 @@ bool identify_modes_quartic(const Eigen::MatrixXd& A_in, ModeAnalysis& result) {
     const std::complex<double> s = roots[i];
     if (!std::isfinite(s.real()) || !std::isfinite(s.imag())) return false;
     const std::complex<double> slope = ((4.0 * s + 3.0 * c3) * s + 2.0 * c2) * s + c1;
-    if (std::abs(slope) <= 1e-9 * std::max(1.0, std::pow(std::abs(s), 3))) return false;
+    const double size = magnitude(s);
+    if (magnitude(slope) <= 1e-9 * std::max(1.0, size * size * size)) return false;
     double p[4], total = 0.0;
     for (int k = 0; k < 4; ++k) {
-      p[k] = std::abs((((s - t1[k]) * s + t2[k]) * s - t3[k]) / slope);
+      p[k] = magnitude((((s - t1[k]) * s + t2[k]) * s - t3[k]) / slope);
       total += p[k];
     }
     if (!(total > 0.0) || !std::isfinite(total)) return false;
     sp_share[i] = (p[1] + p[2]) / total;
     ph_share[i] = (p[0] + p[3]) / total;
   }
+  result.method = ModeMethod::quartic;
   result.eigenvalues.resize(4);
   for (int i = 0; i < 4; ++i) result.eigenvalues[i] = roots[i];
   result.max_real_part = result.eigenvalues.real().maxCoeff();
@@ -199,23 +205,122 @@ bool identify_modes_quartic(const Eigen::MatrixXd& A_in, ModeAnalysis& result) {
   return true;
 }
 
+// det(sI - A) = sum c_k s^k (c_N = 1) from the upper Hessenberg form H = Q^T A Q by La
+// Budde's recurrence over its leading principal submatrices H_i (1-based):
+//   p_0 = 1,  p_i(s) = (s - h_ii) p_(i-1)(s) - sum_(m=1..i-1) h_(i-m,i) b_i ... b_(i-m+1) p_(i-m-1)(s)
+// with b_i = h_(i,i-1). Unlike Faddeev-LeVerrier it stays accurate when the roots span
+// decades (actuator at 20 rad/s, phugoid at 0.1 rad/s): Rehman & Ipsen, "La Budde's method
+// for computing characteristic polynomials" (2011).
+template <int N>
+void characteristic_polynomial_hessenberg(const Eigen::Matrix<double, N, N>& A, double (&c)[N + 1]) {
+  const Eigen::Matrix<double, N, N> H =
+      Eigen::HessenbergDecomposition<Eigen::Matrix<double, N, N>>(A).matrixH();
+  double p[N + 1][N + 1] = {};  // p[i][k]: the coefficient of s^k in p_i
+  p[0][0] = 1.0;
+  for (int i = 1; i <= N; ++i) {
+    const double h_ii = H(i - 1, i - 1);
+    for (int k = 0; k <= i; ++k) {
+      p[i][k] = (k > 0 ? p[i - 1][k - 1] : 0.0) - (k < i ? h_ii * p[i - 1][k] : 0.0);
+    }
+    double subdiagonal_product = 1.0;
+    for (int m = 1; m <= i - 1; ++m) {
+      subdiagonal_product *= H(i - m, i - m - 1);
+      const double h = H(i - m - 1, i - 1) * subdiagonal_product;
+      for (int k = 0; k <= i - m - 1; ++k) p[i][k] -= h * p[i - m - 1][k];
+    }
+  }
+  for (int k = 0; k <= N; ++k) c[k] = p[N][k];
+}
+
+// Systems of 5 to 8 states (the closed loops) without an eigen-solver: the eigenvalues as
+// the roots of the characteristic polynomial (La Budde, then Aberth-Ehrlich), and the
+// participation factors from the adjugate, p_ki = adj(s_i I - A)_kk / p'(s_i), whose diagonal
+// comes from Faddeev-LeVerrier: adj(sI - A) = sum_(m=1..N) M_m s^(N-m), M_1 = I,
+// M_(m+1) = A M_m + d_(N-m) I with d the recursion's own coefficients. Returns false
+// (nothing assigned) when the roots do not converge or a root is repeated.
+template <int N>
+bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysis& result) {
+  double c[N + 1];
+  characteristic_polynomial_hessenberg<N>(A, c);
+  std::complex<double> roots[N];
+  if (!real_polynomial_roots(c, N, roots)) return false;
+
+  double adjugate_diagonal[N][N];  // [m][k]: coefficient of s^(N-1-m) in adj(sI - A)_kk
+  Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Identity();
+  for (int m = 0; m < N; ++m) {
+    for (int k = 0; k < N; ++k) adjugate_diagonal[m][k] = M(k, k);
+    if (m + 1 == N) break;
+    const Eigen::Matrix<double, N, N> AM = A * M;
+    M = AM;
+    M.diagonal().array() -= AM.trace() / (m + 1);
+  }
+
+  std::array<double, kMaxStates> sp_share{}, ph_share{};
+  double scale = 0.0;
+  for (int i = 0; i < N; ++i) scale = std::max(scale, magnitude(roots[i]));
+  for (int i = 0; i < N; ++i) {
+    const std::complex<double> s = roots[i];
+    // p'(s_i) = prod_(j != i) (s_i - s_j); a (near) repeated root has no participation.
+    std::complex<double> slope = 1.0;
+    double closest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < N; ++j) {
+      if (j == i) continue;
+      slope *= s - roots[j];
+      closest = std::min(closest, magnitude(s - roots[j]));
+    }
+    if (!(closest > 1e-7 * std::max(1.0, scale))) return false;
+    double p[N], total = 0.0;
+    for (int k = 0; k < N; ++k) {
+      std::complex<double> value = adjugate_diagonal[0][k];
+      for (int m = 1; m < N; ++m) value = value * s + adjugate_diagonal[m][k];
+      p[k] = magnitude(value / slope);
+      total += p[k];
+    }
+    if (!(total > 0.0) || !std::isfinite(total)) return false;
+    sp_share[i] = (p[1] + p[2]) / total;
+    ph_share[i] = (p[0] + p[3]) / total;
+  }
+  result.method = ModeMethod::polynomial;
+  result.eigenvalues.resize(N);
+  for (int i = 0; i < N; ++i) result.eigenvalues[i] = roots[i];
+  result.max_real_part = result.eigenvalues.real().maxCoeff();
+  result.stable = result.max_real_part < 0.0;
+  assign_modes(sp_share, ph_share, result);
+  return true;
+}
+
+// The polynomial path with the eigen-solver as the fallback.
+template <int N>
+ModeAnalysis identify_modes_small(const Eigen::Ref<const Eigen::MatrixXd>& A_in) {
+  const Eigen::Matrix<double, N, N> A = A_in;
+  ModeAnalysis fast;
+  if (A.allFinite() && identify_modes_polynomial<N>(A, fast)) return fast;
+  return identify_modes_sized<N>(A_in);
+}
+
 }  // namespace
 
-ModeAnalysis identify_modes(const Eigen::MatrixXd& A) {
+ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  if (A.rows() != A.cols() || A.rows() > kMaxModeStates) {
+    throw std::invalid_argument("identify_modes: A must be square with at most " +
+                                std::to_string(kMaxModeStates) + " states; got " +
+                                std::to_string(A.rows()) + "x" + std::to_string(A.cols()));
+  }
   switch (A.rows()) {
     case 4: {
       ModeAnalysis fast;
       if (identify_modes_quartic(A, fast)) return fast;
       return identify_modes_sized<4>(A);
     }
-    case 5: return identify_modes_sized<5>(A);
-    case 6: return identify_modes_sized<6>(A);
-    case 7: return identify_modes_sized<7>(A);
+    case 5: return identify_modes_small<5>(A);
+    case 6: return identify_modes_small<6>(A);
+    case 7: return identify_modes_small<7>(A);
+    case 8: return identify_modes_small<8>(A);
     default: return identify_modes_sized<Eigen::Dynamic>(A);
   }
 }
 
-ModeApproximations classical_approximations(const Eigen::MatrixXd& A, double speed_m_s,
+ModeApproximations classical_approximations(const Eigen::Ref<const Eigen::MatrixXd>& A, double speed_m_s,
                                             double CL, double CD) {
   ModeApproximations m;
   m.phugoid_wn_rad_s = std::sqrt(2.0) * kGravity_m_s2 / speed_m_s;

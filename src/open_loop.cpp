@@ -11,7 +11,7 @@ OpenLoopResult evaluate_open_loop(const AircraftModel& model, const OperatingPoi
   r.plant = model.at(point.lambda, point.rho);
   r.trim = trim_aircraft(r.plant, point);
   if (!r.trim.ok()) return r;
-  r.model = linearize(r.plant, point, r.trim.trim);
+  r.model = linearize_aircraft(r.plant, point, r.trim.trim);
   r.modes = identify_modes(r.model.A);
   const double dynamic_pressure = 0.5 * point.density_kg_m3 * point.speed_m_s * point.speed_m_s;
   r.n_alpha_g_per_rad =

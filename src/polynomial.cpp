@@ -6,6 +6,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "complex_magnitude.hpp"
+#include "morphfq/units.hpp"
+
 namespace morphfq {
 
 Eigen::VectorXd characteristic_polynomial(const Eigen::MatrixXd& A) {
@@ -48,12 +51,130 @@ Complex quartic_slope(const Complex& s, double a3, double a2, double a1) {
 std::array<Complex, 2> quadratic_roots(const Complex& b, const Complex& c) {
   const Complex root = std::sqrt(b * b - 4.0 * c);
   // The larger-magnitude root first, the other from the product c (no cancellation).
-  const Complex big = (std::abs(-b + root) > std::abs(-b - root) ? -b + root : -b - root) / 2.0;
-  if (std::abs(big) == 0.0) return {Complex(0.0), Complex(0.0)};
+  const Complex big = (magnitude(-b + root) > magnitude(-b - root) ? -b + root : -b - root) / 2.0;
+  if (magnitude(big) == 0.0) return {Complex(0.0), Complex(0.0)};
   return {big, c / big};
 }
 
+// Starting points for Aberth's iteration: for each edge (a, b) of the upper convex hull of
+// the points (k, log|p_k|), b - a roots on a circle of radius (|p_a| / |p_b|)^(1/(b-a))
+// (Bini 1996), at angles offset so that no start is real or repeated.
+void aberth_start(const double* p, int degree, Complex* z) {
+  double log_size[kMaxRootDegree + 1];
+  int hull[kMaxRootDegree + 1], count = 0;
+  for (int k = 0; k <= degree; ++k) {
+    log_size[k] = p[k] != 0.0 ? std::log(std::abs(p[k])) : -std::numeric_limits<double>::infinity();
+    if (p[k] == 0.0) continue;
+    while (count >= 2) {
+      const int a = hull[count - 2], b = hull[count - 1];
+      // Drop b when it lies on or below the chord from a to k.
+      if ((log_size[b] - log_size[a]) * (k - a) <= (log_size[k] - log_size[a]) * (b - a)) {
+        --count;
+      } else {
+        break;
+      }
+    }
+    hull[count++] = k;
+  }
+  int next = 0;
+  for (int e = 0; e + 1 < count; ++e) {
+    const int a = hull[e], b = hull[e + 1], m = b - a;
+    const double radius = std::exp((log_size[a] - log_size[b]) / m);
+    for (int j = 0; j < m; ++j) {
+      const double angle = 2.0 * kPi * j / m + 2.0 * kPi * e / degree + 0.7;
+      z[next++] = std::polar(radius, angle);
+    }
+  }
+}
+
+// p(z) and p'(z) by Horner's rule.
+void value_and_slope(const double* p, int degree, Complex z, Complex& value, Complex& slope) {
+  value = p[degree];
+  slope = 0.0;
+  for (int k = degree - 1; k >= 0; --k) {
+    slope = slope * z + value;
+    value = value * z + p[k];
+  }
+}
+
 }  // namespace
+
+bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<double>* roots) {
+  if (degree_in < 1 || degree_in > kMaxRootDegree || p_in[degree_in] == 0.0) return false;
+  // Roots at the origin (p_0 = p_1 = ... = 0) exactly; Aberth on the rest.
+  int zeros = 0;
+  while (zeros < degree_in && p_in[zeros] == 0.0) roots[zeros++] = 0.0;
+  const double* p = p_in + zeros;
+  const int degree = degree_in - zeros;
+  Complex* z = roots + zeros;
+  if (degree == 0) return true;
+  for (int k = 0; k <= degree; ++k) {
+    if (!std::isfinite(p[k])) return false;
+  }
+  aberth_start(p, degree, z);
+  // z_i -= w_i, w_i = r_i / (1 - r_i sum_(j != i) 1/(z_i - z_j)), r_i = p(z_i)/p'(z_i),
+  // updated in place (Gauss-Seidel). Convergence is cubic: once every correction is below
+  // 1e-7 |z_i| the roots are at round-off after the final Newton step.
+  constexpr double kTolerance2 = 1e-14;
+  bool converged = false;
+  for (int sweep = 0; sweep < 60 && !converged; ++sweep) {
+    converged = true;
+    for (int i = 0; i < degree; ++i) {
+      Complex value, slope;
+      value_and_slope(p, degree, z[i], value, slope);
+      if (value == 0.0) continue;
+      const Complex ratio = value / slope;
+      double sum_re = 0.0, sum_im = 0.0;  // sum 1/(z_i - z_j) = sum conj(d) / |d|^2
+      for (int j = 0; j < degree; ++j) {
+        if (j == i) continue;
+        const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
+        const double inverse = 1.0 / (dr * dr + di * di);
+        sum_re += dr * inverse;
+        sum_im -= di * inverse;
+      }
+      const Complex w = ratio / (1.0 - ratio * Complex(sum_re, sum_im));
+      if (!std::isfinite(w.real()) || !std::isfinite(w.imag())) return false;
+      z[i] -= w;
+      if (std::norm(w) > kTolerance2 * std::norm(z[i])) converged = false;
+    }
+  }
+  if (!converged) return false;
+  for (int i = 0; i < degree; ++i) {
+    Complex value, slope;
+    value_and_slope(p, degree, z[i], value, slope);
+    if (slope != 0.0) {
+      const Complex step = value / slope;
+      if (std::isfinite(step.real()) && std::isfinite(step.imag())) z[i] -= step;
+    }
+  }
+  // A real polynomial: make near-real roots real and pair the others as exact conjugates.
+  bool done[kMaxRootDegree] = {};
+  for (int i = 0; i < degree; ++i) {
+    if (done[i]) continue;
+    done[i] = true;
+    if (std::abs(z[i].imag()) <= 1e-10 * magnitude(z[i])) {
+      z[i] = Complex(z[i].real(), 0.0);
+      continue;
+    }
+    int partner = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < degree; ++j) {
+      if (done[j] || (z[j].imag() < 0.0) == (z[i].imag() < 0.0)) continue;
+      const double distance = magnitude(z[j] - std::conj(z[i]));
+      if (distance < best) {
+        best = distance;
+        partner = j;
+      }
+    }
+    if (partner < 0 || best > 1e-6 * magnitude(z[i])) return false;
+    done[partner] = true;
+    const Complex mean(0.5 * (z[i].real() + z[partner].real()),
+                       0.5 * (std::abs(z[i].imag()) + std::abs(z[partner].imag())));
+    z[i] = mean;
+    z[partner] = std::conj(mean);
+  }
+  return true;
+}
 
 std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a1, double a0) {
   // Depressed quartic in y = s + a3/4: y^4 + p y^2 + q y + r = 0.
@@ -75,9 +196,11 @@ std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a
     const double Q = 2.0 * A * A * A / 27.0 - A * B / 3.0 + C;
     const Complex d = std::sqrt(Complex(Q * Q / 4.0 + P * P * P / 27.0));
     Complex u3 = -Q / 2.0 + d;
-    if (std::abs(-Q / 2.0 - d) > std::abs(u3)) u3 = -Q / 2.0 - d;
-    const Complex u = std::pow(u3, 1.0 / 3.0);
-    const Complex t = std::abs(u) > 0.0 ? u - P / (3.0 * u) : Complex(0.0);
+    if (magnitude(-Q / 2.0 - d) > magnitude(u3)) u3 = -Q / 2.0 - d;
+    // A cube root of u3 (the real one when u3 is real).
+    const Complex u = u3.imag() == 0.0 ? Complex(std::cbrt(u3.real()))
+                                       : std::polar(std::cbrt(magnitude(u3)), std::arg(u3) / 3.0);
+    const Complex t = magnitude(u) > 0.0 ? u - P / (3.0 * u) : Complex(0.0);
     const Complex m = t - p / 3.0;
     // (y^2 + p/2 + m)^2 = (w y - q/(2w))^2 with w = sqrt(2m).
     const Complex w = std::sqrt(2.0 * m);
@@ -91,7 +214,7 @@ std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a
     s[i] = y[i] - shift;
     for (int iteration = 0; iteration < 3; ++iteration) {
       const Complex slope = quartic_slope(s[i], a3, a2, a1);
-      if (std::abs(slope) == 0.0) break;
+      if (slope == 0.0) break;
       const Complex step = quartic_value(s[i], a3, a2, a1, a0) / slope;
       if (!std::isfinite(step.real()) || !std::isfinite(step.imag())) break;
       s[i] -= step;
@@ -102,7 +225,7 @@ std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a
   for (int i = 0; i < 4; ++i) {
     if (done[i]) continue;
     done[i] = true;
-    if (std::abs(s[i].imag()) <= 1e-10 * std::max(1.0, std::abs(s[i]))) {
+    if (std::abs(s[i].imag()) <= 1e-10 * std::max(1.0, magnitude(s[i]))) {
       s[i] = Complex(s[i].real(), 0.0);
       continue;
     }
@@ -110,7 +233,7 @@ std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a
     double best = std::numeric_limits<double>::infinity();
     for (int j = 0; j < 4; ++j) {
       if (done[j]) continue;
-      const double distance = std::abs(s[j] - std::conj(s[i]));
+      const double distance = magnitude(s[j] - std::conj(s[i]));
       if (distance < best) {
         best = distance;
         partner = j;

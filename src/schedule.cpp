@@ -189,7 +189,7 @@ void fill_point(SchedulePoint& s, const DesignResult& r) {
   s.trimmed = r.open_loop.ok();
   s.trim = r.open_loop.trim.trim;
   if (s.trimmed) {
-    s.open_loop = r.open_loop.model;
+    s.open_loop = r.open_loop.model.state_space();
     s.closed_loop_A = r.closed_loop.system.A;
     s.closed_loop_states = r.closed_loop.system.states;
   } else {
@@ -305,7 +305,7 @@ void explain_candidate(const CandidateEvaluation& e, const AircraftModel& model,
     }
     if (worst) {
       name = worst->name;
-      text = worst->requirement + format("; got %.4g (Level %.0f)", worst->value, worst->level);
+      text = worst->requirement() + format("; got %.4g (Level %.0f)", worst->value, worst->level);
       return;
     }
   }

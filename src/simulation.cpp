@@ -677,7 +677,7 @@ SimulationSetup make_simulation_setup(const OpenLoopResult& open, const Controll
                      format(tau) + ")");
   }
   SimulationSetup setup;
-  setup.aircraft = open.model;
+  setup.aircraft = open.model.state_space();
   setup.plant = open.plant;
   setup.point = open.point;
   setup.trim = open.trim.trim;

@@ -100,7 +100,8 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       converged = true;
       break;
     }
-    const Eigen::Vector3d step = J.partialPivLu().solve(-F);
+    // The closed-form 3 x 3 inverse (a singular J gives a non-finite step, caught below).
+    const Eigen::Vector3d step = -(J.inverse() * F);
     if (!step.allFinite()) break;
     // At the round-off floor the step vanishes before the residual reaches the tolerance.
     if (step.cwiseAbs().maxCoeff() < 1e-14 && residual_norm <= 1e-9 * weight) {

@@ -122,7 +122,7 @@ TEST(DampingEstimate, DefaultAircraftOpenLoopMatchesItsEigenvalues) {
   Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
   x0[1] = 0.0174533;
   const Eigen::MatrixXd x =
-      discrete_state_response(c2d(open.model, 0.02), x0, Eigen::MatrixXd::Zero(2, 6000));
+      discrete_state_response(c2d(open.model.state_space(), 0.02), x0, Eigen::MatrixXd::Zero(2, 6000));
   Eigen::MatrixXd channels = x.transpose();
   channels.col(0) /= open.point.speed_m_s;
   const DampingFit fit = fit_damped_modes(channels, 0.02);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <random>
+#include <vector>
 
 #include <Eigen/Eigenvalues>
 
@@ -51,6 +52,83 @@ TEST(Polynomial, FastModeAnalysisEqualsEigensolverEigenvalues) {
   for (Eigen::Index i = 0; i < 4; ++i) EXPECT_LT(nearest(modes.eigenvalues[i], eig), 1e-10);
   EXPECT_GT(modes.short_period.wn_rad_s, 5.0);
   EXPECT_LT(modes.phugoid.wn_rad_s, 0.5);
+}
+
+}  // namespace
+}  // namespace morphfq
+
+namespace morphfq {
+namespace {
+
+// The ascending coefficients of prod (s - r_i) for real roots and conjugate pairs.
+std::vector<double> from_roots(const std::vector<std::complex<double>>& roots) {
+  std::vector<std::complex<double>> c{1.0};
+  for (const auto& r : roots) {
+    std::vector<std::complex<double>> next(c.size() + 1, 0.0);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      next[k + 1] += c[k];
+      next[k] -= r * c[k];
+    }
+    c = next;
+  }
+  std::vector<double> real(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) real[k] = c[k].real();
+  return real;
+}
+
+TEST(Polynomial, AberthRootsOfAClosedLoopLikePolynomialByHand) {
+  // Actuator -20, integrator -0.5, phugoid -0.01 +- 0.2236j, short period -2 +- 3j: roots
+  // spread over three decades.
+  const std::vector<std::complex<double>> roots{
+      {-20.0, 0.0}, {-0.5, 0.0}, {-0.01, 0.2236}, {-0.01, -0.2236}, {-2.0, 3.0}, {-2.0, -3.0}};
+  const std::vector<double> p = from_roots(roots);
+  std::complex<double> found[6];
+  ASSERT_TRUE(real_polynomial_roots(p.data(), 6, found));
+  Eigen::VectorXcd set(6);
+  for (int i = 0; i < 6; ++i) set[i] = found[i];
+  for (const auto& r : roots) EXPECT_LT(nearest(r, set), 1e-12 * std::max(1.0, std::abs(r))) << r;
+  // Real roots exactly real, pairs exactly conjugate.
+  for (int i = 0; i < 6; ++i) {
+    if (found[i].imag() == 0.0) continue;
+    EXPECT_EQ(nearest(std::conj(found[i]), set), 0.0);
+  }
+}
+
+TEST(Polynomial, AberthRootsMatchTheCompanionMatrix) {
+  std::mt19937 generator(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int degree = 1 + trial % 10;
+    Eigen::VectorXd p(degree + 1);
+    for (int k = 0; k <= degree; ++k) p[k] = unit(generator);
+    std::complex<double> found[16];
+    ASSERT_TRUE(real_polynomial_roots(p.data(), degree, found)) << trial;
+    const Eigen::VectorXcd reference = polynomial_roots(p);
+    for (int i = 0; i < degree; ++i) {
+      EXPECT_LT(nearest(found[i], reference), 1e-8 * std::max(1.0, std::abs(found[i])))
+          << trial << " " << found[i];
+    }
+  }
+}
+
+TEST(Polynomial, AberthKeepsRootsAtTheOriginExact) {
+  // s^2 (s + 1)(s + 2) = s^4 + 3 s^3 + 2 s^2.
+  const double p[5] = {0.0, 0.0, 2.0, 3.0, 1.0};
+  std::complex<double> found[4];
+  ASSERT_TRUE(real_polynomial_roots(p, 4, found));
+  Eigen::VectorXcd set(4);
+  for (int i = 0; i < 4; ++i) set[i] = found[i];
+  EXPECT_EQ(nearest(0.0, set), 0.0);
+  EXPECT_LT(nearest(-1.0, set), 1e-14);
+  EXPECT_LT(nearest(-2.0, set), 1e-14);
+}
+
+TEST(Polynomial, AberthRejectsBadInput) {
+  const double zero_leading[3] = {1.0, 2.0, 0.0};
+  std::complex<double> found[2];
+  EXPECT_FALSE(real_polynomial_roots(zero_leading, 2, found));
+  const double not_finite[3] = {1.0, std::nan(""), 1.0};
+  EXPECT_FALSE(real_polynomial_roots(not_finite, 2, found));
 }
 
 }  // namespace

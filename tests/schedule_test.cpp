@@ -534,7 +534,7 @@ TEST(Schedule, UntrimmableGridPointIsReportedNotHidden) {
   o.envelope.altitude_min_m = o.envelope.altitude_max_m = 4000.0;
   o.envelope.speed_points = 3;
   o.envelope.altitude_points = 1;
-  o.first_point_evaluations = 300;
+  o.first_point_evaluations = 1000;  // enough for a design at 40 m/s, 4000 m
   o.transition.enabled = false;
   const ScheduleResult r = synthesize_schedule(model, o);
   ASSERT_EQ(r.points.size(), 3u);

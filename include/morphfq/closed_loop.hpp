@@ -27,8 +27,11 @@ namespace morphfq {
 ///    int_speed_error (auto_throttle only)]
 /// Closed-loop inputs: [theta_ref (rad), V_ref (m/s)] (V_ref only with auto_throttle).
 /// Outputs: the states, then elevator command and throttle.
+/// The aircraft as a StateSpace must have A 4 x 4 and B 4 x 2 (std::invalid_argument).
 StateSpace closed_loop_system(const StateSpace& aircraft, const ControllerSpec& controller,
                               const Gains& gains);
+StateSpace closed_loop_system(const AircraftLinearModel& aircraft,
+                              const ControllerSpec& controller, const Gains& gains);
 
 /// Where each state of the closed loop sits (-1: absent), in the order above.
 struct ClosedLoopLayout {
@@ -52,6 +55,8 @@ struct LoopTransfer {
 };
 LoopTransfer loop_at_actuator_input(const StateSpace& aircraft, const ControllerSpec& controller,
                                     const Gains& gains);
+LoopTransfer loop_at_actuator_input(const AircraftLinearModel& aircraft,
+                                    const ControllerSpec& controller, const Gains& gains);
 
 /// Classical stability margins of a SISO loop L(s).
 struct LoopMargins {

@@ -1,6 +1,7 @@
 #pragma once
 // MIL-F-8785C longitudinal flying-quality levels and margins (MODEL.md section 6).
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "morphfq/flying_qualities_types.hpp"
@@ -12,8 +13,10 @@ namespace morphfq {
 inline constexpr int kWorseThanLevel3 = 4;
 
 /// One assessed quantity.
+/// The names and texts are views of string literals (static storage): assessing allocates
+/// nothing, which matters in the search loops.
 struct QualityCheck {
-  std::string name;         ///< "phugoid_damping", "short_period_damping", "cap", "short_period_frequency"
+  std::string_view name;    ///< "phugoid_damping", "short_period_damping", "cap", "short_period_frequency"
   bool required = true;     ///< false when the category sets no limit (e.g. wn_sp in B)
   double value = 0.0;
   int level = 1;
@@ -22,14 +25,18 @@ struct QualityCheck {
   /// Signed normalised distance into the Level-1 band: two-sided min((x-lo)/lo, (hi-x)/hi),
   /// one-sided (x-lo)/lo. Positive inside Level 1, negative outside.
   double margin = 0.0;
-  std::string requirement;  ///< e.g. "zeta_sp in [0.30, 2.00] (MIL-F-8785C 3.2.2.1.2, cat B)"
+  std::string_view symbol;  ///< "zeta_p", "zeta_sp", "CAP", "wn_sp"
+  std::string_view unit;    ///< "", " g^-1 s^-2", " rad/s"
+  std::string_view clause;  ///< the MIL-F-8785C paragraph, e.g. "3.2.2.1.2"
+  /// The Level-1 requirement as text, e.g. "zeta_sp in [0.3, 2] (MIL-F-8785C 3.2.2.1.2)".
+  std::string requirement() const;
 };
 
 struct FlyingQualities {
   QualityCheck phugoid_damping, short_period_damping, cap, short_period_frequency;
   int level = 1;         ///< worst level of the required quantities
   double margin = 0.0;   ///< smallest margin of the required quantities
-  std::string limiting;  ///< name of the quantity with the smallest margin
+  std::string_view limiting;  ///< name of the quantity with the smallest margin
   /// The required checks, in the order above.
   std::vector<const QualityCheck*> required() const;
 };

@@ -1,5 +1,6 @@
 #pragma once
 // Exact linearisation of the implicit longitudinal equations at trim (MODEL.md section 4).
+#include "morphfq/aircraft_linear_model.hpp"
 #include "morphfq/plant.hpp"
 #include "morphfq/state_space.hpp"
 #include "morphfq/trim.hpp"
@@ -10,6 +11,10 @@ namespace morphfq {
 /// States [V, alpha, q, theta] (m/s, rad, rad/s, rad), inputs [elevator (rad), throttle].
 /// Outputs [V, alpha, q, theta, gamma, nz]: gamma = theta - alpha, and the load-factor
 /// change dnz = (V0/g)(dq - dalphadot) - sin(gamma0) dgamma (from nz = V gammadot/g + cos gamma).
+AircraftLinearModel linearize_aircraft(const PlantParameters& plant, const OperatingPoint& point,
+                                       const Trim& trim);
+
+/// linearize_aircraft as a general StateSpace with names.
 StateSpace linearize(const PlantParameters& plant, const OperatingPoint& point,
                      const Trim& trim);
 
@@ -20,7 +25,8 @@ struct StabilityDerivatives {
   double Z_V, Z_alpha, Z_q, Z_de;
   double M_V, M_alpha, M_alpha_dot, M_q, M_de, M_dt;
 };
-StabilityDerivatives stability_derivatives(const StateSpace& model, const PlantParameters& plant,
+StabilityDerivatives stability_derivatives(const AircraftLinearModel& model,
+                                           const PlantParameters& plant,
                                            const OperatingPoint& point);
 
 }  // namespace morphfq

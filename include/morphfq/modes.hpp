@@ -24,9 +24,24 @@ struct Mode {
   double participation = 0.0;       ///< share of the mode in its own states (0..1)
 };
 
+/// The largest system identify_modes accepts (4 aircraft states plus controller states).
+inline constexpr int kMaxModeStates = 16;
+
+/// Eigenvalues in fixed-capacity storage (no heap allocation in the search loops).
+using EigenvalueVector =
+    Eigen::Matrix<std::complex<double>, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxModeStates, 1>;
+
+/// How identify_modes found the eigenvalues and participation factors.
+enum class ModeMethod {
+  quartic,      ///< 4 x 4: closed-form quartic roots, adjugate participation
+  polynomial,   ///< 5 to 8 states: La Budde polynomial, Aberth roots, adjugate participation
+  eigen_solver, ///< Eigen's EigenSolver with eigenvectors (other sizes, repeated roots)
+};
+
 /// Phugoid and short period of a (possibly augmented) longitudinal system.
 struct ModeAnalysis {
-  Eigen::VectorXcd eigenvalues;  ///< all eigenvalues of A
+  ModeMethod method = ModeMethod::eigen_solver;
+  EigenvalueVector eigenvalues;  ///< all eigenvalues of A
   Mode phugoid, short_period;
   bool stable = false;           ///< all eigenvalues with Re < 0
   double max_real_part = 0.0;    ///< the slowest decay (largest Re)
@@ -38,7 +53,9 @@ struct ModeAnalysis {
 /// measure how much root i lives in state k. Candidates are complex pairs and pairs of real
 /// roots; the short period is the candidate with the largest alpha+q participation, the
 /// phugoid then the one with the largest V+theta participation among the rest.
-ModeAnalysis identify_modes(const Eigen::MatrixXd& A);
+/// A is n x n with 4 <= n <= kMaxModeStates for mode naming (smaller n: eigenvalues only);
+/// throws std::invalid_argument when it is not square or larger.
+ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
 /// Mode figures from two roots (a conjugate pair or two real roots).
 Mode mode_from_roots(std::complex<double> s1, std::complex<double> s2);
@@ -50,7 +67,7 @@ struct ModeApproximations {
   double phugoid_wn_rad_s = 0.0, phugoid_zeta = 0.0;
   double short_period_wn_rad_s = 0.0, short_period_zeta = 0.0;
 };
-ModeApproximations classical_approximations(const Eigen::MatrixXd& A, double speed_m_s,
+ModeApproximations classical_approximations(const Eigen::Ref<const Eigen::MatrixXd>& A, double speed_m_s,
                                             double CL, double CD);
 
 }  // namespace morphfq

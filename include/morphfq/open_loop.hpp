@@ -12,7 +12,7 @@ struct OpenLoopResult {
   OperatingPoint point;
   PlantParameters plant;
   TrimResult trim;
-  StateSpace model;        ///< empty when the trim failed
+  AircraftLinearModel model;  ///< zero when the trim failed
   ModeAnalysis modes;
   FlyingQualities qualities;
   double n_alpha_g_per_rad = 0.0;

@@ -15,6 +15,17 @@ Eigen::VectorXd characteristic_polynomial(const Eigen::MatrixXd& A);
 /// eigenvalues of the companion matrix.
 Eigen::VectorXcd polynomial_roots(const Eigen::VectorXd& ascending_coefficients);
 
+/// The largest degree real_polynomial_roots accepts.
+inline constexpr int kMaxRootDegree = 16;
+
+/// The roots of the real polynomial sum_k p[k] s^k (ascending, p[degree] != 0, 1 <= degree
+/// <= kMaxRootDegree) by the Aberth-Ehrlich simultaneous iteration, started on circles
+/// whose radii come from the Newton polygon of |p[k]|, then polished by one Newton step.
+/// Real roots come out exactly real and complex roots in exact conjugate pairs. Writes
+/// `degree` roots and returns true; returns false (roots unspecified) when the iteration
+/// does not converge in 60 sweeps, for example at a multiple root.
+bool real_polynomial_roots(const double* p, int degree, std::complex<double>* roots);
+
 /// The four roots of the monic quartic s^4 + a3 s^3 + a2 s^2 + a1 s + a0 by Ferrari's method
 /// (resolvent cubic by Cardano), each polished by Newton steps on the quartic. Roots whose
 /// imaginary part is below round-off are returned real; complex roots come in exact

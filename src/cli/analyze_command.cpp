@@ -92,13 +92,13 @@ void print_human(const OpenLoopResult& r, const Problem& problem, bool verbose) 
   for (const QualityCheck* c : {&r.qualities.phugoid_damping, &r.qualities.short_period_damping,
                                 &r.qualities.cap, &r.qualities.short_period_frequency}) {
     if (!c->required) continue;
-    fq.add_row({c->name, format("%.4g", c->value), std::to_string(c->level),
-                format("%+.3f", c->margin), c->requirement});
+    fq.add_row({std::string(c->name), format("%.4g", c->value), std::to_string(c->level),
+                format("%+.3f", c->margin), c->requirement()});
   }
   fq.print(std::cout);
   std::cout << "\nOverall: " << level_name(r.qualities.level)
             << format(" (margin %+.3f, limited by %s)\n", r.qualities.margin,
-                      r.qualities.limiting.c_str());
+                      std::string(r.qualities.limiting).c_str());
   if (verbose) {
     const RouthHurwitzResult rh = routh_hurwitz_quartic(r.model.A);
     std::cout << format("Routh-Hurwitz: a3 %.4g a2 %.4g a1 %.4g a0 %.4g -> %s (eigenvalues: %s)\n",

@@ -61,10 +61,10 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
     const QualityCheck* closed_checks[] = {&c.phugoid_damping, &c.short_period_damping, &c.cap, &c.short_period_frequency};
     for (int i = 0; i < 4; ++i) {
       if (!closed_checks[i]->required) continue;
-      table.add_row({closed_checks[i]->name,
+      table.add_row({std::string(closed_checks[i]->name),
                      format("%.4g (L%d, %+.2f)", open_checks[i]->value, open_checks[i]->level, open_checks[i]->margin),
                      format("%.4g (L%d, %+.2f)", closed_checks[i]->value, closed_checks[i]->level, closed_checks[i]->margin),
-                     closed_checks[i]->requirement});
+                     closed_checks[i]->requirement()});
     }
     table.add_row({"level", level_name(o.level), level_name(c.level), ""});
     table.add_row({"gain margin", "-", format("%.1f dB", r.closed_loop.margins.gain_margin_db),
