@@ -426,6 +426,19 @@ LoopMargins loop_margins(const LoopTransfer& loop) {
   return margins_of(loop.A, loop.b, loop.c);
 }
 
+ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
+                                       const Gains& gains, const RequirementsSpec& requirements) {
+  assert(open.ok());
+  ClosedLoopAnalysis r;
+  const Assembly a = assemble(open.model, controller, gains);
+  const SmallMatrix A_closed = a.A_open + a.b * a.K;
+  r.modes = identify_modes(A_closed);
+  r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
+                                        requirements.aircraft_class);
+  r.margins = margins_of(a.A_open, a.b, -a.K);
+  return r;
+}
+
 ClosedLoopResult evaluate_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
                                       const Gains& gains, const RequirementsSpec& requirements) {
   assert(open.ok());

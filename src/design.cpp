@@ -439,8 +439,8 @@ CandidateEvaluation evaluate(const AircraftModel& model, const DesignOptions& o,
   const double dynamic_pressure = 0.5 * open.point.density_kg_m3 * V * V;
   open.n_alpha_g_per_rad = load_factor_per_alpha(dynamic_pressure, open.plant.aircraft.wing_area_m2,
                                                  open.plant.aero.CL_alpha, weight_N);
-  const ClosedLoopResult cl =
-      evaluate_closed_loop(open, o.controller, candidate.gains, o.requirements);
+  const ClosedLoopAnalysis cl =
+      analyze_closed_loop(open, o.controller, candidate.gains, o.requirements);
 
   e.max_real_part = cl.modes.max_real_part;
   e.stable = std::isfinite(e.max_real_part) && e.max_real_part < 0.0 &&

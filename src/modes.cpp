@@ -260,20 +260,30 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
   for (int i = 0; i < N; ++i) scale = std::max(scale, magnitude(roots[i]));
   for (int i = 0; i < N; ++i) {
     const std::complex<double> s = roots[i];
-    // p'(s_i) = prod_(j != i) (s_i - s_j); a (near) repeated root has no participation.
-    std::complex<double> slope = 1.0;
+    // A (near) repeated root, where p'(s_i) = prod_(j != i) (s_i - s_j) vanishes, has no
+    // participation factors.
     double closest = std::numeric_limits<double>::infinity();
     for (int j = 0; j < N; ++j) {
-      if (j == i) continue;
-      slope *= s - roots[j];
-      closest = std::min(closest, magnitude(s - roots[j]));
+      if (j != i) closest = std::min(closest, std::norm(s - roots[j]));
     }
-    if (!(closest > 1e-7 * std::max(1.0, scale))) return false;
+    if (!(closest > 1e-14 * std::max(1.0, scale * scale))) return false;
+    // The shares are ratios of the p_ki of one root: the common factor 1/p'(s_i) cancels,
+    // leaving |adj(s_i I - A)_kk|, evaluated for all k at once (Horner in s_i).
+    double value_re[N], value_im[N];
+    for (int k = 0; k < N; ++k) {
+      value_re[k] = adjugate_diagonal[0][k];
+      value_im[k] = 0.0;
+    }
+    for (int m = 1; m < N; ++m) {
+      for (int k = 0; k < N; ++k) {
+        const double re = value_re[k] * s.real() - value_im[k] * s.imag() + adjugate_diagonal[m][k];
+        value_im[k] = value_re[k] * s.imag() + value_im[k] * s.real();
+        value_re[k] = re;
+      }
+    }
     double p[N], total = 0.0;
     for (int k = 0; k < N; ++k) {
-      std::complex<double> value = adjugate_diagonal[0][k];
-      for (int m = 1; m < N; ++m) value = value * s + adjugate_diagonal[m][k];
-      p[k] = magnitude(value / slope);
+      p[k] = std::sqrt(value_re[k] * value_re[k] + value_im[k] * value_im[k]);
       total += p[k];
     }
     if (!(total > 0.0) || !std::isfinite(total)) return false;

@@ -79,6 +79,17 @@ LoopMargins loop_margins(const LoopTransfer& loop);
 /// Frequency response L(jw) of a loop.
 std::complex<double> loop_response(const LoopTransfer& loop, double omega_rad_s);
 
+/// The closed loop's modes, levels and loop margins without the named StateSpace: the
+/// per-candidate kernel of the design searches (no heap allocation).
+struct ClosedLoopAnalysis {
+  ModeAnalysis modes;
+  FlyingQualities qualities;
+  LoopMargins margins;
+};
+/// Precondition: open.ok().
+ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
+                                       const Gains& gains, const RequirementsSpec& requirements);
+
 struct ClosedLoopResult {
   StateSpace system;          ///< closed loop (A, B from the references)
   ModeAnalysis modes;         ///< by participation in the aircraft states
