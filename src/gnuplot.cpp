@@ -1,11 +1,17 @@
 #include "morphfq/gnuplot.hpp"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "morphfq/error.hpp"
+#include "morphfq/interrupt_cleanup.hpp"
 #include "morphfq/output_files.hpp"
 
 namespace morphfq {
@@ -36,21 +42,67 @@ bool gnuplot_available() {
 
 namespace {
 
+struct RunResult {
+  int status = -1;     ///< 0 when gnuplot exited with 0
+  std::string output;  ///< its stdout and stderr
+};
+
+// gnuplot SCRIPT as a child process (fork + exec, output through a pipe), registered with the
+// interrupt cleanup so that an interrupt kills it before removing the files it writes.
+RunResult run_gnuplot(const std::string& script) {
+  RunResult result;
+  int pipe_ends[2];
+  if (::pipe(pipe_ends) != 0) {
+    result.output = std::string("pipe: ") + std::strerror(errno);
+    return result;
+  }
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    result.output = std::string("fork: ") + std::strerror(errno);
+    ::close(pipe_ends[0]);
+    ::close(pipe_ends[1]);
+    return result;
+  }
+  if (pid == 0) {
+    ::dup2(pipe_ends[1], STDOUT_FILENO);
+    ::dup2(pipe_ends[1], STDERR_FILENO);
+    ::close(pipe_ends[0]);
+    ::close(pipe_ends[1]);
+    ::execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const ChildProcessGuard guard(pid);
+  ::close(pipe_ends[1]);
+  char buffer[512];
+  for (;;) {
+    const ssize_t n = ::read(pipe_ends[0], buffer, sizeof buffer);
+    if (n > 0) {
+      result.output.append(buffer, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      break;
+    }
+  }
+  ::close(pipe_ends[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (result.status == 127) result.output += "(gnuplot could not be started)";
+  return result;
+}
+
 void run_one(const std::string& script, const std::string& terminal, const fs::path& target) {
   const std::string temporary = target.string() + ".tmp";
   const fs::path script_path = target.string() + ".gp.tmp";
+  // Removed if the run is interrupted, with the contour tables a map script writes.
+  const TemporaryFileGuard guard_output(temporary), guard_script(script_path.string());
   std::ostringstream full;
   full << "set terminal " << terminal << "\nset output '" << temporary << "'\n"
        << script << "\nunset output\n";
   write_file_atomically(script_path.string(), full.str());
-  const std::string command = "gnuplot '" + script_path.string() + "' 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  std::string output;
-  if (pipe) {
-    char buffer[512];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  }
-  const int status = pipe ? ::pclose(pipe) : -1;
+  const RunResult run = run_gnuplot(script_path.string());
+  const int status = run.status;
+  const std::string& output = run.output;
   std::error_code error;
   fs::remove(script_path, error);
   if (status != 0 || !fs::exists(temporary, error)) {

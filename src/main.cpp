@@ -7,9 +7,11 @@
 
 #include "cli/command.hpp"
 #include "morphfq/error.hpp"
+#include "morphfq/interrupt_cleanup.hpp"
 
 int main(int argc, char** argv) {
   using morphfq::ExitCode;
+  morphfq::install_interrupt_cleanup();  // an interrupted run leaves no temporary file
   CLI::App app{"MorphFQ " MORPHFQ_VERSION
                ": flight-control design for a morphing aircraft.\n"
                "With no subcommand, runs the design on the embedded default problem."};

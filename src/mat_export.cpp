@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "morphfq/error.hpp"
+#include "morphfq/interrupt_cleanup.hpp"
 
 namespace morphfq {
 
@@ -116,6 +117,7 @@ void write_mat_file(const std::string& path, const MatContents& contents) {
 
   const fs::path target(path);
   const std::string temporary = temporary_name(target);
+  const TemporaryFileGuard guard(temporary);  // removed if the run is interrupted
   const std::string header = "MATLAB 5.0 MAT-file, written by MorphFQ with libmatio";
   mat_t* mat = Mat_CreateVer(temporary.c_str(), header.c_str(), MAT_FT_MAT5);
   if (!mat) throw InputError("cannot write '" + path + "': libmatio could not create the file");

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "morphfq/error.hpp"
+#include "morphfq/interrupt_cleanup.hpp"
 
 namespace morphfq {
 
@@ -37,6 +38,7 @@ void prepare_output_directory(const std::string& directory) {
     throw InputError("cannot create output directory '" + directory + "': " + error.message());
   }
   const std::string probe = temporary_name(dir / ".morphfq-write-probe");
+  const TemporaryFileGuard guard(probe);
   std::FILE* file = std::fopen(probe.c_str(), "wb");
   if (!file) {
     throw InputError("output directory '" + directory + "' is not writable: " +
@@ -49,6 +51,7 @@ void prepare_output_directory(const std::string& directory) {
 void write_file_atomically(const std::string& path, const std::string& content) {
   const fs::path target(path);
   const std::string temporary = temporary_name(target);
+  const TemporaryFileGuard guard(temporary);  // removed if the run is interrupted
   std::FILE* file = std::fopen(temporary.c_str(), "wb");
   if (!file) {
     throw InputError("cannot write '" + path + "': " + std::strerror(errno));

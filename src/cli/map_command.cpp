@@ -6,6 +6,7 @@
 #include "cli/overrides.hpp"
 #include "morphfq/error.hpp"
 #include "morphfq/gnuplot.hpp"
+#include "morphfq/interrupt_cleanup.hpp"
 #include "morphfq/morphing_map.hpp"
 
 namespace morphfq::cli {
@@ -36,6 +37,9 @@ int run(MapCommand command) {
     const std::string title = format("%s: open-loop level at %.0f m/s, %.0f m (category %s)",
                                      problem.name.c_str(), point.speed_m_s, point.altitude_m,
                                      to_string(problem.requirements.category).c_str());
+    // The contour tables the plot script writes next to the data (and removes itself).
+    const TemporaryFileGuard margin_table(absolute + ".margin.tmp"),
+        trim_table(absolute + ".trim.tmp");
     for (const std::string& f :
          plot_png_and_svg(morphing_map_gnuplot_script(absolute, title), *command.common.out_dir, "map")) {
       written.push_back(f);

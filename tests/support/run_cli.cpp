@@ -45,4 +45,6 @@ CliRun run_cli(const std::string& arguments) {
   return run;
 }
 
+std::string cli_path() { return MORPHFQ_CLI; }
+
 }  // namespace morphfq::test

@@ -13,6 +13,9 @@ struct CliRun {
 /// Runs `morphfq <arguments>` through /bin/sh (arguments are passed verbatim).
 CliRun run_cli(const std::string& arguments);
 
+/// The path of the morphfq executable under test.
+std::string cli_path();
+
 /// A fresh empty directory under the system temporary directory.
 std::string make_temp_dir(const std::string& stem);
 
