@@ -119,12 +119,12 @@ void assign_modes(const std::array<double, kMaxStates>& sp_share,
   }
 }
 
-// The work of identify_modes with matrices of compile-time size N (Eigen::Dynamic for any
-// other size): fixed sizes keep the hot path of the searches free of heap allocation.
-template <int N>
-ModeAnalysis identify_modes_sized(const Eigen::Ref<const Eigen::MatrixXd>& A_in) {
-  using Matrix = Eigen::Matrix<double, N, N>;
-  using ComplexMatrix = Eigen::Matrix<std::complex<double>, N, N>;
+// The general method: Eigen's eigen-solver with right eigenvectors, left ones by inversion.
+// Dynamic sizes only: the fast paths below cover the search kernels, and fixed-size
+// instantiations of the solver cost minutes of compile time.
+ModeAnalysis identify_modes_by_eigen_solver(const Eigen::Ref<const Eigen::MatrixXd>& A_in) {
+  using Matrix = Eigen::MatrixXd;
+  using ComplexMatrix = Eigen::MatrixXcd;
   ModeAnalysis result;
   const int n = int(A_in.rows());
   const Matrix A = A_in;
@@ -211,10 +211,44 @@ bool identify_modes_quartic(const Eigen::Matrix4d& A, ModeAnalysis& result) {
 // with b_i = h_(i,i-1). Unlike Faddeev-LeVerrier it stays accurate when the roots span
 // decades (actuator at 20 rad/s, phugoid at 0.1 rad/s): Rehman & Ipsen, "La Budde's method
 // for computing characteristic polynomials" (2011).
+// The upper Hessenberg form H = Q^T A Q by Householder reflections P = I - 2 v v^T / v^T v
+// that zero column k below its subdiagonal, applied from both sides (Golub & Van Loan 7.4.2).
+// Hand-written for small fixed N: Eigen's decomposition costs far more to compile.
+template <int N>
+Eigen::Matrix<double, N, N> hessenberg_form(Eigen::Matrix<double, N, N> H) {
+  for (int k = 0; k + 2 < N; ++k) {
+    double v[N], norm2 = 0.0;
+    const int m = N - k - 1;  // length of the reflected part, rows k+1 .. N-1
+    for (int i = 0; i < m; ++i) {
+      v[i] = H(k + 1 + i, k);
+      norm2 += v[i] * v[i];
+    }
+    if (norm2 == 0.0) continue;
+    const double alpha = v[0] > 0.0 ? -std::sqrt(norm2) : std::sqrt(norm2);
+    v[0] -= alpha;
+    const double v_norm2 = norm2 - 2.0 * alpha * (v[0] + alpha) + alpha * alpha;
+    if (!(v_norm2 > 0.0)) continue;
+    for (int j = k; j < N; ++j) {  // H <- P H (rows k+1 ..)
+      double dot = 0.0;
+      for (int i = 0; i < m; ++i) dot += v[i] * H(k + 1 + i, j);
+      const double f = 2.0 * dot / v_norm2;
+      for (int i = 0; i < m; ++i) H(k + 1 + i, j) -= f * v[i];
+    }
+    for (int i = 0; i < N; ++i) {  // H <- H P (columns k+1 ..)
+      double dot = 0.0;
+      for (int j = 0; j < m; ++j) dot += H(i, k + 1 + j) * v[j];
+      const double f = 2.0 * dot / v_norm2;
+      for (int j = 0; j < m; ++j) H(i, k + 1 + j) -= f * v[j];
+    }
+    H(k + 1, k) = alpha;
+    for (int i = k + 2; i < N; ++i) H(i, k) = 0.0;
+  }
+  return H;
+}
+
 template <int N>
 void characteristic_polynomial_hessenberg(const Eigen::Matrix<double, N, N>& A, double (&c)[N + 1]) {
-  const Eigen::Matrix<double, N, N> H =
-      Eigen::HessenbergDecomposition<Eigen::Matrix<double, N, N>>(A).matrixH();
+  const Eigen::Matrix<double, N, N> H = hessenberg_form<N>(A);
   double p[N + 1][N + 1] = {};  // p[i][k]: the coefficient of s^k in p_i
   p[0][0] = 1.0;
   for (int i = 1; i <= N; ++i) {
@@ -232,7 +266,7 @@ void characteristic_polynomial_hessenberg(const Eigen::Matrix<double, N, N>& A, 
   for (int k = 0; k <= N; ++k) c[k] = p[N][k];
 }
 
-// Systems of 5 to 8 states (the closed loops) without an eigen-solver: the eigenvalues as
+// Systems of 5 to 7 states (the closed loops) without an eigen-solver: the eigenvalues as
 // the roots of the characteristic polynomial (La Budde, then Aberth-Ehrlich), and the
 // participation factors from the adjugate, p_ki = adj(s_i I - A)_kk / p'(s_i), whose diagonal
 // comes from Faddeev-LeVerrier: adj(sI - A) = sum_(m=1..N) M_m s^(N-m), M_1 = I,
@@ -305,14 +339,14 @@ ModeAnalysis identify_modes_small(const Eigen::Ref<const Eigen::MatrixXd>& A_in)
   const Eigen::Matrix<double, N, N> A = A_in;
   ModeAnalysis fast;
   if (A.allFinite() && identify_modes_polynomial<N>(A, fast)) return fast;
-  return identify_modes_sized<N>(A_in);
+  return identify_modes_by_eigen_solver(A_in);
 }
 
 }  // namespace
 
 ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A) {
-  if (A.rows() != A.cols() || A.rows() > kMaxModeStates) {
-    throw std::invalid_argument("identify_modes: A must be square with at most " +
+  if (A.rows() != A.cols() || A.rows() < 1 || A.rows() > kMaxModeStates) {
+    throw std::invalid_argument("identify_modes: A must be square with 1 to " +
                                 std::to_string(kMaxModeStates) + " states; got " +
                                 std::to_string(A.rows()) + "x" + std::to_string(A.cols()));
   }
@@ -320,13 +354,12 @@ ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A) {
     case 4: {
       ModeAnalysis fast;
       if (identify_modes_quartic(A, fast)) return fast;
-      return identify_modes_sized<4>(A);
+      return identify_modes_by_eigen_solver(A);
     }
     case 5: return identify_modes_small<5>(A);
     case 6: return identify_modes_small<6>(A);
     case 7: return identify_modes_small<7>(A);
-    case 8: return identify_modes_small<8>(A);
-    default: return identify_modes_sized<Eigen::Dynamic>(A);
+    default: return identify_modes_by_eigen_solver(A);
   }
 }
 

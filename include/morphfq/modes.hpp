@@ -34,7 +34,7 @@ using EigenvalueVector =
 /// How identify_modes found the eigenvalues and participation factors.
 enum class ModeMethod {
   quartic,      ///< 4 x 4: closed-form quartic roots, adjugate participation
-  polynomial,   ///< 5 to 8 states: La Budde polynomial, Aberth roots, adjugate participation
+  polynomial,   ///< 5 to 7 states: La Budde polynomial, Aberth roots, adjugate participation
   eigen_solver, ///< Eigen's EigenSolver with eigenvectors (other sizes, repeated roots)
 };
 
@@ -53,8 +53,8 @@ struct ModeAnalysis {
 /// measure how much root i lives in state k. Candidates are complex pairs and pairs of real
 /// roots; the short period is the candidate with the largest alpha+q participation, the
 /// phugoid then the one with the largest V+theta participation among the rest.
-/// A is n x n with 4 <= n <= kMaxModeStates for mode naming (smaller n: eigenvalues only);
-/// throws std::invalid_argument when it is not square or larger.
+/// A is n x n with 4 <= n <= kMaxModeStates for mode naming (1 <= n < 4: eigenvalues only);
+/// throws std::invalid_argument for any other shape.
 ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A);
 
 /// Mode figures from two roots (a conjugate pair or two real roots).
