@@ -87,6 +87,42 @@ void aberth_start(const double* p, int degree, Complex* z) {
   }
 }
 
+// The roots of a real polynomial cleaned up: near-real roots (|Im| <= 1e-10 |z|) made real,
+// the others paired with the nearest root in the other half plane and made exact
+// conjugates. Returns false when a complex root has no partner within pair_tolerance |z|.
+bool make_conjugate_pairs(Complex* z, int n, double pair_tolerance) {
+  bool done[kMaxRootDegree] = {};
+  bool paired_all = true;
+  for (int i = 0; i < n; ++i) {
+    if (done[i]) continue;
+    done[i] = true;
+    if (std::abs(z[i].imag()) <= 1e-10 * std::max(1.0, magnitude(z[i]))) {
+      z[i] = Complex(z[i].real(), 0.0);
+      continue;
+    }
+    int partner = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      if (done[j] || (z[j].imag() < 0.0) == (z[i].imag() < 0.0)) continue;
+      const double distance = magnitude(z[j] - std::conj(z[i]));
+      if (distance < best) {
+        best = distance;
+        partner = j;
+      }
+    }
+    if (partner < 0 || best > pair_tolerance * magnitude(z[i])) {
+      paired_all = false;
+      continue;
+    }
+    done[partner] = true;
+    const Complex mean(0.5 * (z[i].real() + z[partner].real()),
+                       0.5 * (std::abs(z[i].imag()) + std::abs(z[partner].imag())));
+    z[i] = mean;
+    z[partner] = std::conj(mean);
+  }
+  return paired_all;
+}
+
 // p(z) and p'(z) by Horner's rule.
 void value_and_slope(const double* p, int degree, Complex z, Complex& value, Complex& slope) {
   value = p[degree];
@@ -147,33 +183,8 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
       if (std::isfinite(step.real()) && std::isfinite(step.imag())) z[i] -= step;
     }
   }
-  // A real polynomial: make near-real roots real and pair the others as exact conjugates.
-  bool done[kMaxRootDegree] = {};
-  for (int i = 0; i < degree; ++i) {
-    if (done[i]) continue;
-    done[i] = true;
-    if (std::abs(z[i].imag()) <= 1e-10 * magnitude(z[i])) {
-      z[i] = Complex(z[i].real(), 0.0);
-      continue;
-    }
-    int partner = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < degree; ++j) {
-      if (done[j] || (z[j].imag() < 0.0) == (z[i].imag() < 0.0)) continue;
-      const double distance = magnitude(z[j] - std::conj(z[i]));
-      if (distance < best) {
-        best = distance;
-        partner = j;
-      }
-    }
-    if (partner < 0 || best > 1e-6 * magnitude(z[i])) return false;
-    done[partner] = true;
-    const Complex mean(0.5 * (z[i].real() + z[partner].real()),
-                       0.5 * (std::abs(z[i].imag()) + std::abs(z[partner].imag())));
-    z[i] = mean;
-    z[partner] = std::conj(mean);
-  }
-  return true;
+  // A real polynomial: near-real roots real, the others exact conjugate pairs.
+  return make_conjugate_pairs(z, degree, 1e-6);
 }
 
 std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a1, double a0) {
@@ -220,33 +231,9 @@ std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a
       s[i] -= step;
     }
   }
-  // A real polynomial: make near-real roots real and the others exact conjugate pairs.
-  std::array<bool, 4> done{};
-  for (int i = 0; i < 4; ++i) {
-    if (done[i]) continue;
-    done[i] = true;
-    if (std::abs(s[i].imag()) <= 1e-10 * std::max(1.0, magnitude(s[i]))) {
-      s[i] = Complex(s[i].real(), 0.0);
-      continue;
-    }
-    int partner = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < 4; ++j) {
-      if (done[j]) continue;
-      const double distance = magnitude(s[j] - std::conj(s[i]));
-      if (distance < best) {
-        best = distance;
-        partner = j;
-      }
-    }
-    if (partner >= 0) {
-      done[partner] = true;
-      const Complex mean(0.5 * (s[i].real() + s[partner].real()),
-                         0.5 * (std::abs(s[i].imag()) + std::abs(s[partner].imag())));
-      s[i] = mean;
-      s[partner] = std::conj(mean);
-    }
-  }
+  // A real polynomial: near-real roots real, the others exact conjugate pairs (a root left
+  // without a partner stays as computed).
+  make_conjugate_pairs(s.data(), 4, std::numeric_limits<double>::infinity());
   return s;
 }
 
