@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include "faddeev_leverrier.hpp"
 #include "morphfq/error.hpp"
 #include "morphfq/longitudinal_equations.hpp"
 #include "morphfq/units.hpp"
@@ -128,15 +129,8 @@ void loop_polynomials_sized(const SmallMatrix& A_in, const SmallVector& b_in,
   const Eigen::Matrix<double, 1, N> c = c_in;
   denominator = Coefficients::Zero(N + 1);
   numerator = Coefficients::Zero(N + 1);
-  denominator[N] = 1.0;
-  Matrix M = Matrix::Zero();
-  for (int k = 1; k <= N; ++k) {
-    M.diagonal().array() += denominator[N - k + 1];
-    numerator[N - k] = c.dot(M * b);
-    const Matrix AM = A * M;
-    denominator[N - k] = -AM.trace() / static_cast<double>(k);
-    M = AM;
-  }
+  faddeev_leverrier<N>(A, denominator.data(),
+                       [&](int k, const Matrix& M) { numerator[N - k] = c.dot(M * b); });
 }
 
 // Faddeev-LeVerrier on A (n x n) with the adjugate kept: det(sI - A) = sum d_k s^k (d_n = 1)
@@ -426,11 +420,12 @@ LoopMargins loop_margins(const LoopTransfer& loop) {
   return margins_of(loop.A, loop.b, loop.c);
 }
 
-ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
-                                       const Gains& gains, const RequirementsSpec& requirements) {
-  assert(open.ok());
+namespace {
+
+// Modes, levels and margins of an assembled closed loop (A_closed = A_open + b K).
+ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
+                           const RequirementsSpec& requirements) {
   ClosedLoopAnalysis r;
-  const Assembly a = assemble(open.model, controller, gains);
   const SmallMatrix A_closed = a.A_open + a.b * a.K;
   r.modes = identify_modes(A_closed);
   r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
@@ -439,16 +434,24 @@ ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const Control
   return r;
 }
 
+}  // namespace
+
+ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
+                                       const Gains& gains, const RequirementsSpec& requirements) {
+  assert(open.ok());
+  return analyze(assemble(open.model, controller, gains), open, requirements);
+}
+
 ClosedLoopResult evaluate_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
                                       const Gains& gains, const RequirementsSpec& requirements) {
   assert(open.ok());
-  ClosedLoopResult r;
   const Assembly a = assemble(open.model, controller, gains);
+  ClosedLoopAnalysis analysis = analyze(a, open, requirements);
+  ClosedLoopResult r;
   r.system = system_of(a);
-  r.modes = identify_modes(r.system.A);
-  r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
-                                        requirements.aircraft_class);
-  r.margins = margins_of(a.A_open, a.b, -a.K);
+  r.modes = analysis.modes;
+  r.qualities = analysis.qualities;
+  r.margins = analysis.margins;
   return r;
 }
 

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "complex_magnitude.hpp"
+#include "faddeev_leverrier.hpp"
 #include "morphfq/polynomial.hpp"
 #include "morphfq/units.hpp"
 
@@ -269,8 +270,8 @@ void characteristic_polynomial_hessenberg(const Eigen::Matrix<double, N, N>& A, 
 // Systems of 5 to 7 states (the closed loops) without an eigen-solver: the eigenvalues as
 // the roots of the characteristic polynomial (La Budde, then Aberth-Ehrlich), and the
 // participation factors from the adjugate, p_ki = adj(s_i I - A)_kk / p'(s_i), whose diagonal
-// comes from Faddeev-LeVerrier: adj(sI - A) = sum_(m=1..N) M_m s^(N-m), M_1 = I,
-// M_(m+1) = A M_m + d_(N-m) I with d the recursion's own coefficients. Returns false
+// comes from Faddeev-LeVerrier, adj(sI - A) = sum_(m=1..N) M_m s^(N-m) (faddeev_leverrier.hpp).
+// Returns false
 // (nothing assigned) when the roots do not converge or a root is repeated.
 template <int N>
 bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysis& result) {
@@ -280,14 +281,10 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
   if (!real_polynomial_roots(c, N, roots)) return false;
 
   double adjugate_diagonal[N][N];  // [m][k]: coefficient of s^(N-1-m) in adj(sI - A)_kk
-  Eigen::Matrix<double, N, N> M = Eigen::Matrix<double, N, N>::Identity();
-  for (int m = 0; m < N; ++m) {
-    for (int k = 0; k < N; ++k) adjugate_diagonal[m][k] = M(k, k);
-    if (m + 1 == N) break;
-    const Eigen::Matrix<double, N, N> AM = A * M;
-    M = AM;
-    M.diagonal().array() -= AM.trace() / (m + 1);
-  }
+  double unused[N + 1];            // Faddeev-LeVerrier's own det(sI - A): La Budde's is used
+  faddeev_leverrier<N>(A, unused, [&](int k, const Eigen::Matrix<double, N, N>& M) {
+    for (int i = 0; i < N; ++i) adjugate_diagonal[k - 1][i] = M(i, i);
+  });
 
   std::array<double, kMaxStates> sp_share{}, ph_share{};
   double scale = 0.0;
