@@ -447,8 +447,7 @@ CandidateEvaluation evaluate(const AircraftModel& model, const DesignOptions& o,
              e.max_real_part <= -o.min_decay_rate_1_s;
   e.decay_margin = decay_margin(e.max_real_part, o.min_decay_rate_1_s);
   const FlyingQualities& q = cl.qualities;
-  const QualityCheck* checks[4] = {&q.phugoid_damping, &q.short_period_damping, &q.cap,
-                                   &q.short_period_frequency};
+  const auto checks = q.checks();
   e.quality_margin = kMarginClamp;
   for (int i = 0; i < 4; ++i) {
     e.quality_margins[i] = checks[i]->required ? clamp_margin(checks[i]->margin) : kMarginClamp;

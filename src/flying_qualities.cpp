@@ -10,7 +10,7 @@ namespace morphfq {
 
 std::vector<const QualityCheck*> FlyingQualities::required() const {
   std::vector<const QualityCheck*> checks;
-  for (const QualityCheck* c : {&phugoid_damping, &short_period_damping, &cap, &short_period_frequency}) {
+  for (const QualityCheck* c : this->checks()) {
     if (c->required) checks.push_back(c);
   }
   return checks;
@@ -191,8 +191,7 @@ FlyingQualities assess_flying_qualities(const ModeAnalysis& modes, double n_alph
   q.short_period_frequency = frequency_check(modes.short_period, category, aircraft_class);
   q.level = 1;
   q.margin = kInfinity;
-  for (const QualityCheck* c :
-       {&q.phugoid_damping, &q.short_period_damping, &q.cap, &q.short_period_frequency}) {
+  for (const QualityCheck* c : q.checks()) {
     if (!c->required) continue;
     q.level = std::max(q.level, c->level);
     if (c->margin < q.margin) {

@@ -94,7 +94,7 @@ RunResult run_gnuplot(const std::string& script) {
 void run_one(const std::string& script, const std::string& terminal, const fs::path& target) {
   const std::string temporary = target.string() + ".tmp";
   const fs::path script_path = target.string() + ".gp.tmp";
-  // Removed if the run is interrupted, with the contour tables a map script writes.
+  // Both removed if the run is interrupted (map_command.cpp guards the map's contour tables).
   const TemporaryFileGuard guard_output(temporary), guard_script(script_path.string());
   std::ostringstream full;
   full << "set terminal " << terminal << "\nset output '" << temporary << "'\n"

@@ -54,8 +54,7 @@ json quality_json(const QualityCheck& check) {
 
 json flying_qualities_json(const FlyingQualities& q) {
   json checks = json::object();
-  for (const QualityCheck* c : {&q.phugoid_damping, &q.short_period_damping, &q.cap,
-                                &q.short_period_frequency}) {
+  for (const QualityCheck* c : q.checks()) {
     checks[c->name] = quality_json(*c);
   }
   return {{"level", q.level}, {"margin", number(q.margin)}, {"limiting", q.limiting},

@@ -1,5 +1,6 @@
 #pragma once
 // MIL-F-8785C longitudinal flying-quality levels and margins (MODEL.md section 6).
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,10 @@ struct FlyingQualities {
   int level = 1;         ///< worst level of the required quantities
   double margin = 0.0;   ///< smallest margin of the required quantities
   std::string_view limiting;  ///< name of the quantity with the smallest margin
+  /// All four checks, in the order above (no allocation).
+  std::array<const QualityCheck*, 4> checks() const {
+    return {&phugoid_damping, &short_period_damping, &cap, &short_period_frequency};
+  }
   /// The required checks, in the order above.
   std::vector<const QualityCheck*> required() const;
 };

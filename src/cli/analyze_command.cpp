@@ -89,8 +89,7 @@ void print_human(const OpenLoopResult& r, const Problem& problem, bool verbose) 
             << to_string(problem.requirements.category) << ", class "
             << to_string(problem.requirements.aircraft_class) << "):\n";
   TextTable fq({"quantity", "value", "level", "margin", "Level-1 requirement"});
-  for (const QualityCheck* c : {&r.qualities.phugoid_damping, &r.qualities.short_period_damping,
-                                &r.qualities.cap, &r.qualities.short_period_frequency}) {
+  for (const QualityCheck* c : r.qualities.checks()) {
     if (!c->required) continue;
     fq.add_row({std::string(c->name), format("%.4g", c->value), std::to_string(c->level),
                 format("%+.3f", c->margin), c->requirement()});

@@ -57,8 +57,8 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
     table.add_row({"phugoid", mode_cell(r.open_loop.modes.phugoid), mode_cell(r.closed_loop.modes.phugoid), ""});
     table.add_row({"short period", mode_cell(r.open_loop.modes.short_period),
                    mode_cell(r.closed_loop.modes.short_period), ""});
-    const QualityCheck* open_checks[] = {&o.phugoid_damping, &o.short_period_damping, &o.cap, &o.short_period_frequency};
-    const QualityCheck* closed_checks[] = {&c.phugoid_damping, &c.short_period_damping, &c.cap, &c.short_period_frequency};
+    const auto open_checks = o.checks();
+    const auto closed_checks = c.checks();
     for (int i = 0; i < 4; ++i) {
       if (!closed_checks[i]->required) continue;
       table.add_row({std::string(closed_checks[i]->name),
