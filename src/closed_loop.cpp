@@ -11,6 +11,7 @@
 #include "faddeev_leverrier.hpp"
 #include "morphfq/error.hpp"
 #include "morphfq/longitudinal_equations.hpp"
+#include "morphfq/polynomial.hpp"
 #include "morphfq/units.hpp"
 
 namespace morphfq {
@@ -156,104 +157,6 @@ std::complex<double> evaluate_polynomial(const Coefficients& p, std::complex<dou
   return value;
 }
 
-double horner(const double* p, int degree, double x) {
-  double value = p[degree];
-  for (int k = degree - 1; k >= 0; --k) value = value * x + p[k];
-  return value;
-}
-
-// The root of p in the bracket [a, b], on which p is monotone and changes sign
-// (p(a) = fa, p(b) = fb), to relative accuracy `tolerance`: Newton's method safeguarded by
-// bisection, which is geometric while the bracket spans more than a factor of 16 (the roots
-// span decades of frequency).
-double root_in_bracket(const double* p, int degree, double a, double b, double fa, double fb,
-                       double tolerance) {
-  double x = b > 16.0 * a ? (a > 0.0 ? std::sqrt(a * b) : b / 16.0) : a - fa * (b - a) / (fb - fa);
-  for (int iteration = 0; iteration < 200; ++iteration) {
-    double value = p[degree], slope = 0.0;
-    for (int k = degree - 1; k >= 0; --k) {
-      slope = slope * x + value;
-      value = value * x + p[k];
-    }
-    if (value == 0.0) return x;
-    if ((value < 0.0) == (fa < 0.0)) {
-      a = x;
-    } else {
-      b = x;
-    }
-    double next = slope != 0.0 ? x - value / slope : a;
-    if (!(next > a && next < b)) next = b > 16.0 * a && a > 0.0 ? std::sqrt(a * b) : 0.5 * (a + b);
-    if (std::abs(next - x) <= tolerance * std::abs(next) || b - a <= tolerance * b) return next;
-    x = next;
-  }
-  return x;
-}
-
-// Relative accuracy of the roots returned, and of the critical points that only bracket them.
-constexpr double kRootTolerance = 1e-13;
-constexpr double kCriticalPointTolerance = 1e-9;
-
-// The real roots of p (degree >= 1, p[degree] != 0) in (lo, hi), ascending: the roots of p'
-// split (lo, hi) into intervals on which p is monotone, each holding at most one root.
-// A root where p touches zero without crossing is kept only when it is exactly zero.
-int real_roots_between(const double* p, int degree, double lo, double hi, double tolerance,
-                       double (&roots)[kMaxPolynomial]) {
-  if (degree == 1) {
-    const double root = -p[0] / p[1];
-    if (!(root > lo && root < hi)) return 0;
-    roots[0] = root;
-    return 1;
-  }
-  double critical[kMaxPolynomial] = {};
-  int critical_count = 0;
-  if (degree == 2) {
-    // The vertex of the parabola.
-    const double vertex = -p[1] / (2.0 * p[2]);
-    if (vertex > lo && vertex < hi) critical[critical_count++] = vertex;
-  } else {
-    double derivative[kMaxPolynomial] = {};
-    for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * p[k];
-    critical_count =
-        real_roots_between(derivative, degree - 1, lo, hi, kCriticalPointTolerance, critical);
-  }
-  int count = 0;
-  double a = lo, fa = horner(p, degree, lo);
-  for (int i = 0; i <= critical_count; ++i) {
-    const double b = i < critical_count ? critical[i] : hi;
-    const double fb = horner(p, degree, b);
-    if (fb == 0.0 && i < critical_count) {
-      roots[count++] = b;
-    } else if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
-      roots[count++] = root_in_bracket(p, degree, a, b, fa, fb, tolerance);
-    }
-    a = b;
-    fa = fb;
-  }
-  return count;
-}
-
-// Positive real roots x of sum p_k x^k, ascending. Returns how many were written.
-int positive_real_roots(const Coefficients& coefficients, double (&roots)[kMaxPolynomial]) {
-  double p[kMaxPolynomial];
-  int degree = static_cast<int>(coefficients.size()) - 1;
-  // Drop leading coefficients that are zero (structurally zero terms of the loop numerator
-  // come out exactly zero from the recursion above) and roots at x = 0.
-  while (degree > 0 && coefficients[degree] == 0.0) --degree;
-  int low = 0;
-  while (low < degree && coefficients[low] == 0.0) ++low;
-  degree -= low;
-  if (degree < 1) return 0;
-  for (int k = 0; k <= degree; ++k) p[k] = coefficients[k + low];
-  // Fujiwara's bound on the magnitude of every root:
-  //   2 max(|p_(d-1)/p_d|, |p_(d-2)/p_d|^(1/2), ..., |p_0/(2 p_d)|^(1/d)).
-  double bound = 0.0;
-  for (int k = 0; k < degree; ++k) {
-    const double ratio = std::abs(p[k] / p[degree]) * (k == 0 ? 0.5 : 1.0);
-    bound = std::max(bound, std::pow(ratio, 1.0 / (degree - k)));
-  }
-  return real_roots_between(p, degree, 0.0, 2.02 * bound, kRootTolerance, roots);
-}
-
 // Coefficients in x = omega^2 of |N(j w)|^2 - |D(j w)|^2 (zero at gain crossovers) and of
 // Im(N(j w) conj(D(j w))) / omega up to a constant factor (zero at phase crossovers).
 // With P(s) P(-s) = sum_m (sum_k (-1)^(m-k) p_k p_(m-k)) s^m, even in s, and s^2 = -x:
@@ -298,7 +201,7 @@ LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRo
   crossover_polynomials(N, D, E, H);
 
   double roots[kMaxPolynomial];
-  const int gain_crossovers = positive_real_roots(E, roots);
+  const int gain_crossovers = positive_real_roots(E.data(), int(E.size()) - 1, roots);
   for (int i = 0; i < gain_crossovers; ++i) {
     const double omega = std::sqrt(roots[i]);
     const std::complex<double> s(0.0, omega);
@@ -311,7 +214,7 @@ LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRo
       margins.gain_crossover_rad_s = omega;
     }
   }
-  const int phase_crossovers = positive_real_roots(H, roots);
+  const int phase_crossovers = positive_real_roots(H.data(), int(H.size()) - 1, roots);
   for (int i = 0; i < phase_crossovers; ++i) {
     const double omega = std::sqrt(roots[i]);
     const std::complex<double> s(0.0, omega);

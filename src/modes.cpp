@@ -291,6 +291,9 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
   for (int i = 0; i < N; ++i) scale = std::max(scale, magnitude(roots[i]));
   for (int i = 0; i < N; ++i) {
     const std::complex<double> s = roots[i];
+    // The roots come in exact conjugate pairs (real_polynomial_roots), whose shares are equal:
+    // a root below the real axis takes its partner's.
+    if (s.imag() < 0.0) continue;
     // A (near) repeated root, where p'(s_i) = prod_(j != i) (s_i - s_j) vanishes, has no
     // participation factors.
     double closest = std::numeric_limits<double>::infinity();
@@ -320,6 +323,16 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
     if (!(total > 0.0) || !std::isfinite(total)) return false;
     sp_share[i] = (p[1] + p[2]) / total;
     ph_share[i] = (p[0] + p[3]) / total;
+  }
+  for (int i = 0; i < N; ++i) {
+    if (!(roots[i].imag() < 0.0)) continue;
+    int partner = -1;
+    for (int j = 0; j < N; ++j) {
+      if (roots[j] == std::conj(roots[i])) partner = j;
+    }
+    if (partner < 0) return false;
+    sp_share[i] = sp_share[partner];
+    ph_share[i] = ph_share[partner];
   }
   result.method = ModeMethod::polynomial;
   result.eigenvalues.resize(N);

@@ -10,6 +10,9 @@
 #include "morphfq/units.hpp"
 
 namespace morphfq {
+#ifdef LAB
+long lab_sweeps = 0;
+#endif
 
 Eigen::VectorXd characteristic_polynomial(const Eigen::MatrixXd& A) {
   // Faddeev-LeVerrier: M_0 = 0, c_n = 1; M_k = A M_{k-1} + c_{n-k+1} I,
@@ -56,9 +59,25 @@ std::array<Complex, 2> quadratic_roots(const Complex& b, const Complex& c) {
   return {big, c / big};
 }
 
+// e^(2 pi i k / m) for 1 <= m <= kMaxRootDegree, 0 <= k < m: the start angles without a
+// sine or cosine per call.
+struct UnitRoots {
+  std::complex<double> table[kMaxRootDegree + 1][kMaxRootDegree];
+  UnitRoots() {
+    for (int m = 1; m <= kMaxRootDegree; ++m) {
+      for (int k = 0; k < m; ++k) table[m][k] = std::polar(1.0, 2.0 * kPi * k / m);
+    }
+  }
+};
+const UnitRoots& unit_roots() {
+  static const UnitRoots roots;
+  return roots;
+}
+
 // Starting points for Aberth's iteration: for each edge (a, b) of the upper convex hull of
 // the points (k, log|p_k|), b - a roots on a circle of radius (|p_a| / |p_b|)^(1/(b-a))
-// (Bini 1996), at angles offset so that no start is real or repeated.
+// (Bini 1996), at angles 2 pi j/(b-a) + 2 pi e/degree + 0.7 so that no start is real or
+// repeated.
 void aberth_start(const double* p, int degree, Complex* z) {
   double log_size[kMaxRootDegree + 1];
   int hull[kMaxRootDegree + 1], count = 0;
@@ -76,14 +95,14 @@ void aberth_start(const double* p, int degree, Complex* z) {
     }
     hull[count++] = k;
   }
+  const UnitRoots& unit = unit_roots();
+  const Complex offset(std::cos(0.7), std::sin(0.7));  // folded to a constant by the compiler
   int next = 0;
   for (int e = 0; e + 1 < count; ++e) {
     const int a = hull[e], b = hull[e + 1], m = b - a;
     const double radius = std::exp((log_size[a] - log_size[b]) / m);
-    for (int j = 0; j < m; ++j) {
-      const double angle = 2.0 * kPi * j / m + 2.0 * kPi * e / degree + 0.7;
-      z[next++] = std::polar(radius, angle);
-    }
+    const Complex turn = radius * offset * unit.table[degree][e];
+    for (int j = 0; j < m; ++j) z[next++] = turn * unit.table[m][j];
   }
 }
 
@@ -123,13 +142,50 @@ bool make_conjugate_pairs(Complex* z, int n, double pair_tolerance) {
   return paired_all;
 }
 
-// p(z) and p'(z) by Horner's rule.
-void value_and_slope(const double* p, int degree, Complex z, Complex& value, Complex& slope) {
-  value = p[degree];
-  slope = 0.0;
-  for (int k = degree - 1; k >= 0; --k) {
-    slope = slope * z + value;
-    value = value * z + p[k];
+// p and p' at every z_i, with real arithmetic: for z = x + iy, the remainder of p on division
+// by the real quadratic s^2 - 2x s + |z|^2 (which vanishes at z) gives
+//   u_k = p_k + 2x u_(k+1) - |z|^2 u_(k+2) (u_(d+1) = u_(d+2) = 0),  p(z) = u_0 - x u_1 + i y u_1,
+// four real operations per coefficient instead of Horner's eight in complex arithmetic; the
+// same for p' from its coefficients dp. The roots are evaluated side by side, so the chains
+// overlap.
+void values_and_slopes(const double* p, const double* dp, int degree, const Complex* z,
+                       Complex* value, Complex* slope) {
+  double x[kMaxRootDegree], y[kMaxRootDegree], t[kMaxRootDegree], r[kMaxRootDegree];
+  double u1[kMaxRootDegree], u2[kMaxRootDegree], v1[kMaxRootDegree], v2[kMaxRootDegree];
+  for (int i = 0; i < degree; ++i) {
+    x[i] = z[i].real();
+    y[i] = z[i].imag();
+    t[i] = 2.0 * x[i];
+    r[i] = x[i] * x[i] + y[i] * y[i];
+    u1[i] = p[degree];  // u_d
+    u2[i] = 0.0;        // u_(d+1)
+    v1[i] = dp[degree - 1];
+    v2[i] = 0.0;
+  }
+  for (int k = degree - 1; k >= 1; --k) {
+    for (int i = 0; i < degree; ++i) {
+      const double u = p[k] + t[i] * u1[i] - r[i] * u2[i];
+      u2[i] = u1[i];
+      u1[i] = u;
+    }
+  }
+  for (int k = degree - 2; k >= 1; --k) {
+    for (int i = 0; i < degree; ++i) {
+      const double v = dp[k] + t[i] * v1[i] - r[i] * v2[i];
+      v2[i] = v1[i];
+      v1[i] = v;
+    }
+  }
+  // Here u1 = u_1, u2 = u_2 (and v1, v2 for p'); u_0 = p_0 + 2x u_1 - |z|^2 u_2.
+  for (int i = 0; i < degree; ++i) {
+    const double u0 = p[0] + t[i] * u1[i] - r[i] * u2[i];
+    value[i] = Complex(u0 - x[i] * u1[i], y[i] * u1[i]);
+    if (degree == 1) {
+      slope[i] = dp[0];
+    } else {
+      const double v0 = dp[0] + t[i] * v1[i] - r[i] * v2[i];
+      slope[i] = Complex(v0 - x[i] * v1[i], y[i] * v1[i]);
+    }
   }
 }
 
@@ -148,43 +204,192 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
     if (!std::isfinite(p[k])) return false;
   }
   aberth_start(p, degree, z);
-  // z_i -= w_i, w_i = r_i / (1 - r_i sum_(j != i) 1/(z_i - z_j)), r_i = p(z_i)/p'(z_i),
-  // updated in place (Gauss-Seidel). Convergence is cubic: once every correction is below
-  // 1e-7 |z_i| the roots are at round-off after the final Newton step.
+  double dp[kMaxRootDegree];  // p'
+  for (int k = 1; k <= degree; ++k) dp[k - 1] = k * p[k];
+  // Aberth's correction z_i -= w_i, w_i = p(z_i) / (p'(z_i) - p(z_i) sum_(j != i) 1/(z_i - z_j)),
+  // for all roots at once from the same iterate (Jacobi): the evaluations and divisions of a
+  // sweep are independent and overlap, and 1/(z_i - z_j) = -1/(z_j - z_i) is formed once per
+  // pair. Convergence is cubic: once every correction is below 1e-7 |z_i| the roots are at
+  // round-off after the final Newton step.
   constexpr double kTolerance2 = 1e-14;
+  bool active[kMaxRootDegree];
+  for (int i = 0; i < degree; ++i) active[i] = true;
   bool converged = false;
   for (int sweep = 0; sweep < 60 && !converged; ++sweep) {
+#ifdef LAB
+    ++lab_sweeps;
+#endif
+    Complex value[kMaxRootDegree], slope[kMaxRootDegree];
+    values_and_slopes(p, dp, degree, z, value, slope);
+    double sum_re[kMaxRootDegree], sum_im[kMaxRootDegree];  // sum 1/(z_i - z_j)
+    for (int i = 0; i < degree; ++i) sum_re[i] = sum_im[i] = 0.0;
+    for (int i = 0; i < degree; ++i) {
+      for (int j = i + 1; j < degree; ++j) {
+        const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
+        const double inverse = 1.0 / (dr * dr + di * di);  // 1/d = conj(d) / |d|^2
+        sum_re[i] += dr * inverse;
+        sum_im[i] -= di * inverse;
+        sum_re[j] -= dr * inverse;
+        sum_im[j] += di * inverse;
+      }
+    }
     converged = true;
     for (int i = 0; i < degree; ++i) {
-      Complex value, slope;
-      value_and_slope(p, degree, z[i], value, slope);
-      if (value == 0.0) continue;
-      const Complex ratio = value / slope;
-      double sum_re = 0.0, sum_im = 0.0;  // sum 1/(z_i - z_j) = sum conj(d) / |d|^2
-      for (int j = 0; j < degree; ++j) {
-        if (j == i) continue;
-        const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
-        const double inverse = 1.0 / (dr * dr + di * di);
-        sum_re += dr * inverse;
-        sum_im -= di * inverse;
+      if (!active[i]) continue;
+      if (value[i] == 0.0) {
+        active[i] = false;
+        continue;
       }
-      const Complex w = ratio / (1.0 - ratio * Complex(sum_re, sum_im));
+      const Complex w = value[i] / (slope[i] - value[i] * Complex(sum_re[i], sum_im[i]));
       if (!std::isfinite(w.real()) || !std::isfinite(w.imag())) return false;
       z[i] -= w;
-      if (std::norm(w) > kTolerance2 * std::norm(z[i])) converged = false;
+      if (std::norm(w) > kTolerance2 * std::norm(z[i])) {
+        converged = false;
+      } else {
+        active[i] = false;
+      }
     }
   }
   if (!converged) return false;
+  // One Newton step on every root.
+  Complex value[kMaxRootDegree], slope[kMaxRootDegree];
+  values_and_slopes(p, dp, degree, z, value, slope);
   for (int i = 0; i < degree; ++i) {
-    Complex value, slope;
-    value_and_slope(p, degree, z[i], value, slope);
-    if (slope != 0.0) {
-      const Complex step = value / slope;
+    if (slope[i] != 0.0) {
+      const Complex step = value[i] / slope[i];
       if (std::isfinite(step.real()) && std::isfinite(step.imag())) z[i] -= step;
     }
   }
   // A real polynomial: near-real roots real, the others exact conjugate pairs.
   return make_conjugate_pairs(z, degree, 1e-6);
+}
+
+namespace {
+
+// p at count points at once: Horner's rule with the chains side by side.
+void values_at(const double* p, int degree, const double* x, int count, double* value) {
+  for (int i = 0; i < count; ++i) value[i] = p[degree];
+  for (int k = degree - 1; k >= 0; --k) {
+    for (int i = 0; i < count; ++i) value[i] = value[i] * x[i] + p[k];
+  }
+}
+
+// The point that splits the bracket [a, b] (0 < a < b): geometric while the bracket spans more
+// than a factor of 4 (the roots span decades of frequency), arithmetic after.
+double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 * (a + b); }
+
+// The root of p in the bracket [a, b] (0 < a < b) on which p is monotone and changes sign
+// (p(a) = fa): Newton's method safeguarded by splitting. Stops when the step is below
+// `tolerance` relative, or when |p(x)| is within Horner's round-off bound
+// 2 d eps sum_k |p_k| x^k, where the sign of p(x) means nothing and further steps only wander.
+double root_in_bracket(const double* p, int degree, double a, double b, double fa,
+                       double tolerance) {
+  const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
+  double x = split(a, b);
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    double value = p[degree], slope = 0.0, size = std::abs(p[degree]);
+    for (int k = degree - 1; k >= 0; --k) {
+      slope = slope * x + value;
+      value = value * x + p[k];
+      size = size * x + std::abs(p[k]);
+    }
+    if (std::abs(value) <= round_off * size) return x;
+    if ((value < 0.0) == (fa < 0.0)) {
+      a = x;
+    } else {
+      b = x;
+    }
+    double next = slope != 0.0 ? x - value / slope : a;
+    if (!(next > a && next < b)) next = split(a, b);
+    if (std::abs(next - x) <= tolerance * next || b - a <= tolerance * b) return next;
+    x = next;
+  }
+  return x;
+}
+
+// Relative accuracy of the roots returned, and of the critical points that only bracket them.
+constexpr double kRootTolerance = 1e-13;
+constexpr double kCriticalPointTolerance = 1e-9;
+
+// The real roots of p (degree >= 1, p[degree] != 0) in (lo, hi), 0 < lo, ascending: the roots
+// of p' split (lo, hi) into intervals on which p is monotone, each holding at most one root.
+// A root where p touches zero without crossing is kept only when it is exactly zero.
+int real_roots_between(const double* p, int degree, double lo, double hi, double tolerance,
+                       double* roots) {
+  if (degree == 1) {
+    const double root = -p[0] / p[1];
+    if (!(root > lo && root < hi)) return 0;
+    roots[0] = root;
+    return 1;
+  }
+  double ends[kMaxRootDegree + 1];  // lo, the critical points in (lo, hi), hi
+  int critical_count = 0;
+  if (degree == 2) {
+    // The vertex of the parabola.
+    const double vertex = -p[1] / (2.0 * p[2]);
+    if (vertex > lo && vertex < hi) ends[1 + critical_count++] = vertex;
+  } else {
+    double derivative[kMaxRootDegree];
+    for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * p[k];
+    critical_count =
+        real_roots_between(derivative, degree - 1, lo, hi, kCriticalPointTolerance, ends + 1);
+  }
+  ends[0] = lo;
+  ends[critical_count + 1] = hi;
+  double value[kMaxRootDegree + 1];
+  values_at(p, degree, ends, critical_count + 2, value);
+  int count = 0;
+  for (int i = 0; i <= critical_count; ++i) {
+    const double fa = value[i], fb = value[i + 1];
+    if (fb == 0.0 && i < critical_count) {
+      roots[count++] = ends[i + 1];
+    } else if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
+      roots[count++] = root_in_bracket(p, degree, ends[i], ends[i + 1], fa, tolerance);
+    }
+  }
+  return count;
+}
+
+// Fujiwara's bound on the magnitude of every root of sum p_k x^k,
+//   2 max(|p_(d-1)/p_d|, |p_(d-2)/p_d|^(1/2), ..., |p_0/(2 p_d)|^(1/d)),
+// with each term rounded up to a power of two from its binary exponent (no pow):
+// r < 2^(e+1) gives r^(1/m) < 2^ceil((e+1)/m).
+double root_magnitude_bound(const double* p, int degree) {
+  int exponent = std::numeric_limits<int>::min();
+  for (int k = 0; k < degree; ++k) {
+    const double ratio = std::abs(p[k] / p[degree]) * (k == 0 ? 0.5 : 1.0);
+    if (ratio == 0.0) continue;
+    const int m = degree - k;
+    const int e = std::ilogb(ratio) + 1;
+    const int up = e >= 0 ? (e + m - 1) / m : -((-e) / m);
+    exponent = std::max(exponent, up);
+  }
+  return exponent == std::numeric_limits<int>::min() ? 0.0 : std::ldexp(2.0, exponent);
+}
+
+}  // namespace
+
+int positive_real_roots(const double* coefficients, int degree, double* roots) {
+  if (degree < 0 || degree > kMaxRootDegree) return 0;
+  for (int k = 0; k <= degree; ++k) {
+    if (!std::isfinite(coefficients[k])) return 0;
+  }
+  // Drop leading coefficients that are zero and roots at x = 0.
+  while (degree > 0 && coefficients[degree] == 0.0) --degree;
+  int low = 0;
+  while (low < degree && coefficients[low] == 0.0) ++low;
+  degree -= low;
+  if (degree < 1) return 0;
+  double p[kMaxRootDegree + 1], reversed[kMaxRootDegree + 1];
+  for (int k = 0; k <= degree; ++k) {
+    p[k] = coefficients[k + low];
+    reversed[degree - k] = p[k];
+  }
+  // Every root lies in [1 / bound(reversed p), bound(p)]: the roots of x^d p(1/x) are the
+  // reciprocals.
+  const double upper = root_magnitude_bound(p, degree);
+  const double lower = 1.0 / root_magnitude_bound(reversed, degree);
+  return real_roots_between(p, degree, 0.5 * lower, 2.0 * upper, kRootTolerance, roots);
 }
 
 std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a1, double a0) {

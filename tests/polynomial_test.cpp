@@ -111,6 +111,92 @@ TEST(Polynomial, AberthRootsMatchTheCompanionMatrix) {
   }
 }
 
+// Real polynomial with the given real roots times the given quadratic factors x^2 + b x + c.
+std::vector<double> real_from_factors(const std::vector<double>& real_roots,
+                                      const std::vector<std::pair<double, double>>& quadratics,
+                                      double leading) {
+  std::vector<double> p{leading};
+  auto multiply = [&p](const std::vector<double>& f) {
+    std::vector<double> out(p.size() + f.size() - 1, 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = 0; j < f.size(); ++j) out[i + j] += p[i] * f[j];
+    p = out;
+  };
+  for (double r : real_roots) multiply({-r, 1.0});
+  for (const auto& [b, c] : quadratics) multiply({c, b, 1.0});
+  return p;
+}
+
+TEST(Polynomial, PositiveRealRootsByHand) {
+  // -(x - 0.02)(x - 1.5)(x - 400)(x + 3)(x^2 + x + 7): three positive roots over four decades,
+  // one negative root and a complex pair that must not count.
+  const std::vector<double> p = real_from_factors({0.02, 1.5, 400.0, -3.0}, {{1.0, 7.0}}, -1.0);
+  double roots[16];
+  ASSERT_EQ(positive_real_roots(p.data(), int(p.size()) - 1, roots), 3);
+  EXPECT_NEAR(roots[0], 0.02, 1e-13 * 0.02);
+  EXPECT_NEAR(roots[1], 1.5, 1e-13 * 1.5);
+  EXPECT_NEAR(roots[2], 400.0, 1e-13 * 400.0);
+}
+
+TEST(Polynomial, PositiveRealRootsDropRootsAtZeroAndLeadingZeros) {
+  // x^2 (x - 2) with two zero leading coefficients appended: the root 2 only.
+  const double p[6] = {0.0, 0.0, -2.0, 1.0, 0.0, 0.0};
+  double roots[16];
+  ASSERT_EQ(positive_real_roots(p, 5, roots), 1);
+  EXPECT_NEAR(roots[0], 2.0, 1e-14);
+  const double constant[1] = {3.0};
+  EXPECT_EQ(positive_real_roots(constant, 0, roots), 0);
+  const double not_finite[3] = {1.0, std::nan(""), 1.0};
+  EXPECT_EQ(positive_real_roots(not_finite, 2, roots), 0);
+  const double no_positive[3] = {2.0, 3.0, 1.0};  // (x + 1)(x + 2)
+  EXPECT_EQ(positive_real_roots(no_positive, 2, roots), 0);
+}
+
+// Against the companion matrix: random polynomials whose positive real roots are spread over
+// five decades and separated by at least a factor 1.5, mixed with negative roots and complex
+// pairs, degree 2 to 9, with wildly scaled coefficients.
+TEST(Polynomial, PositiveRealRootsMatchTheCompanionMatrix) {
+  std::mt19937 generator(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> real_roots, positive;
+    double x = std::pow(10.0, -2.0 + 2.0 * unit(generator));
+    const int positive_count = trial % 4;
+    for (int i = 0; i < positive_count; ++i) {
+      positive.push_back(x);
+      x *= 1.5 + 20.0 * unit(generator);
+    }
+    real_roots = positive;
+    if (trial % 3 == 0) real_roots.push_back(-std::pow(10.0, 3.0 * unit(generator) - 1.0));
+    std::vector<std::pair<double, double>> quadratics;
+    for (int i = 0; i < 1 + trial % 3; ++i) {
+      const double wn = std::pow(10.0, 3.0 * unit(generator) - 1.0);
+      const double zeta = 2.0 * unit(generator) - 0.9;  // |zeta| < 1: a complex pair
+      quadratics.push_back({2.0 * zeta * wn, wn * wn});
+    }
+    const std::vector<double> p =
+        real_from_factors(real_roots, quadratics, (trial % 2 ? 1.0 : -1.0) * 1e3 * unit(generator));
+    const int degree = int(p.size()) - 1;
+    double found[16];
+    const int count = positive_real_roots(p.data(), degree, found);
+    // The companion matrix's positive real roots, as an independent count.
+    const Eigen::VectorXcd reference = polynomial_roots(Eigen::Map<const Eigen::VectorXd>(p.data(), degree + 1));
+    int reference_count = 0;
+    for (Eigen::Index i = 0; i < reference.size(); ++i) {
+      if (reference[i].real() > 0.0 && std::abs(reference[i].imag()) < 1e-6 * std::abs(reference[i]))
+        ++reference_count;
+    }
+    ASSERT_EQ(count, positive_count) << trial;
+    ASSERT_EQ(reference_count, positive_count) << trial;
+    for (int i = 0; i < count; ++i) {
+      EXPECT_NEAR(found[i], positive[i], 1e-10 * positive[i]) << trial << " root " << i;
+      if (i > 0) {
+        EXPECT_LT(found[i - 1], found[i]);
+      }
+    }
+  }
+}
+
 TEST(Polynomial, AberthKeepsRootsAtTheOriginExact) {
   // s^2 (s + 1)(s + 2) = s^4 + 3 s^3 + 2 s^2.
   const double p[5] = {0.0, 0.0, 2.0, 3.0, 1.0};

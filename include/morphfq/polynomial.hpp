@@ -26,6 +26,14 @@ inline constexpr int kMaxRootDegree = 16;
 /// does not converge in 60 sweeps, for example at a multiple root.
 bool real_polynomial_roots(const double* p, int degree, std::complex<double>* roots);
 
+/// The positive real roots of the real polynomial sum_k p[k] x^k (ascending, 0 <= degree <=
+/// kMaxRootDegree; leading zero coefficients and roots at x = 0 are dropped), ascending, each
+/// to 1e-13 relative or to round-off: p's critical points (found the same way, recursively)
+/// split the positive axis into intervals on which p is monotone, and a root is kept where p
+/// changes sign. A root where p touches zero without crossing counts only when p is exactly
+/// zero there. Writes at most `degree` roots and returns how many; 0 for non-finite input.
+int positive_real_roots(const double* p, int degree, double* roots);
+
 /// The four roots of the monic quartic s^4 + a3 s^3 + a2 s^2 + a1 s + a0 by Ferrari's method
 /// (resolvent cubic by Cardano), each polished by Newton steps on the quartic. Roots whose
 /// imaginary part is below round-off are returned real; complex roots come in exact
