@@ -25,6 +25,7 @@ for program in "$dir"/*_bench; do
   python3 "$here/summarize.py" "$tmp.json" "$(basename "$program")" >> "$tmp"
 done
 mv "$tmp" "$out"
+chmod 644 "$out"  # mktemp made it private
 trap - EXIT
 rm -f "$tmp.json"
 echo "wrote $out"

@@ -1,13 +1,17 @@
 #include "morphfq/closed_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/Dense>
 
+#include "complex_magnitude.hpp"
 #include "faddeev_leverrier.hpp"
 #include "morphfq/error.hpp"
 #include "morphfq/longitudinal_equations.hpp"
@@ -192,11 +196,10 @@ double wrap_degrees(double angle) {
   return angle;
 }
 
-// The margins of L(s) = c (sI - A)^-1 b from its polynomials (see loop_margins).
-LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRow& c) {
+// The margins of L = N / D (see loop_margins).
+LoopMargins margins_of_polynomials(const Coefficients& N, const Coefficients& D) {
   LoopMargins margins;
-  Coefficients N, D, E, H;
-  loop_polynomials(A, b, c, N, D);
+  Coefficients E, H;
   if ((N.array() == 0.0).all()) return margins;  // no loop: nothing to cross
   crossover_polynomials(N, D, E, H);
 
@@ -222,13 +225,189 @@ LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRo
     if (d == 0.0) continue;
     const std::complex<double> L = evaluate_polynomial(N, s) / d;
     if (!(L.real() < 0.0)) continue;  // arg L = 0, not -180 deg
-    const double gm = -20.0 * std::log10(std::abs(L));
+    const double gm = -20.0 * std::log10(magnitude(L));
     if (std::abs(gm) < std::abs(margins.gain_margin_db)) {
       margins.gain_margin_db = gm;
       margins.phase_crossover_rad_s = omega;
     }
   }
   return margins;
+}
+
+// The margins of L(s) = c (sI - A)^-1 b from its polynomials (see loop_margins).
+LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRow& c) {
+  Coefficients N, D;
+  loop_polynomials(A, b, c, N, D);
+  return margins_of_polynomials(N, D);
+}
+
+// ---------------------------------------------------------------------------------------
+// The closed loop from its loop polynomials (what analyze_closed_loop runs per candidate).
+//
+// assemble() gives A_open a fixed structure: the plant block P (the aircraft, and the
+// auto-throttle integrator when present) is driven by the actuator state (or directly by w
+// without an actuator); the actuator reads only itself; the pitch integrator reads only theta
+// and nothing in A_open reads it. So, with Delta_P(s) = det(sI - A_P), the actuator factor
+// a(s) = s + 1/tau and gain g = 1/tau (a = g = 1 without actuator) and the integrator factor
+// i(s) = s (1 without integrator):
+//   D(s) = det(sI - A_open) = Delta_P a i,
+// and the resolvent times D, from (sI - A_open) v = b and u (sI - A_open) = K:
+//   right (D v):  plant j: g i (adj_P b_P)_j,  actuator: g i Delta_P,  integrator: -g (adj_P b_P)_theta
+//   left (D u):   integrator: K_int Delta_P a,  plant j: a (i (K_P adj_P)_j - K_int (e_theta^T adj_P)_j),
+//                 actuator: i Delta_P K_act + i K_P adj_P b_P - K_int (adj_P b_P)_theta
+// where adj_P(s) = sum_k M_k s^(n_P - k) (Faddeev-LeVerrier on the 4 x 4 or 5 x 5 A_P only,
+// whose roots do not span the actuator's decades). Then the loop numerator
+// N = -K (D v), the closed-loop characteristic polynomial det(sI - A_open - b K) = D + N, and
+// at a closed-loop pole s_i the right and left eigenvectors are (D v)(s_i) and (D u)(s_i), so
+// the participation factors are p_ki = |(D u)_k (s_i) (D v)_k (s_i)| up to a common factor.
+
+constexpr int kMaxDegree = kMaxStates;  // degree of D
+
+// Ascending coefficients, degree <= kMaxDegree; unused entries are zero.
+using Polynomial = std::array<double, kMaxDegree + 1>;
+
+// p (s + a).
+Polynomial times_linear(const Polynomial& p, double a) {
+  Polynomial r{};
+  for (int k = 0; k <= kMaxDegree; ++k) {
+    r[k] = a * p[k] + (k > 0 ? p[k - 1] : 0.0);
+  }
+  return r;
+}
+
+Polynomial scaled(const Polynomial& p, double f) {
+  Polynomial r;
+  for (int k = 0; k <= kMaxDegree; ++k) r[k] = f * p[k];
+  return r;
+}
+
+void add_scaled(Polynomial& to, const Polynomial& p, double f) {
+  for (int k = 0; k <= kMaxDegree; ++k) to[k] += f * p[k];
+}
+
+std::complex<double> value_at(const Polynomial& p, int degree, std::complex<double> s) {
+  double re = p[degree], im = 0.0;
+  for (int k = degree - 1; k >= 0; --k) {
+    const double next_re = re * s.real() - im * s.imag() + p[k];
+    im = re * s.imag() + im * s.real();
+    re = next_re;
+  }
+  return {re, im};
+}
+
+struct LoopPolynomials {
+  int n = 0;                                  // closed-loop states
+  Polynomial D{}, N{};                        // L = N / D at the actuator input
+  std::array<Polynomial, kMaxStates> right{}, left{};
+};
+
+template <int NP>
+LoopPolynomials loop_polynomials_of_plant(const Assembly& a, const std::array<int, 5>& plant) {
+  const ClosedLoopLayout& L = a.layout;
+  using Matrix = Eigen::Matrix<double, NP, NP>;
+  Matrix A_P;
+  Eigen::Matrix<double, NP, 1> b_P;
+  Eigen::Matrix<double, 1, NP> K_P;
+  for (int i = 0; i < NP; ++i) {
+    for (int j = 0; j < NP; ++j) A_P(i, j) = a.A_open(plant[i], plant[j]);
+    b_P(i) = L.elevator >= 0 ? a.A_open(plant[i], L.elevator) : a.b(plant[i]);
+    K_P(i) = a.K(plant[i]);
+  }
+  const bool actuator = L.elevator >= 0, integrator = L.int_theta_error >= 0;
+  const double g = actuator ? a.b(L.elevator) : 1.0;  // 1/tau
+  const double K_int = integrator ? a.K(L.int_theta_error) : 0.0;
+  const double K_act = actuator ? a.K(L.elevator) : 0.0;
+
+  // Faddeev-LeVerrier on A_P: Delta_P, and the columns adj_P b_P, the rows K_P adj_P and
+  // e_theta^T adj_P as polynomials.
+  double delta_coefficients[NP + 1];
+  std::array<Polynomial, NP> column{}, row_K{}, row_theta{};
+  faddeev_leverrier<NP>(A_P, delta_coefficients, [&](int k, const Matrix& M) {
+    const int power = NP - k;
+    const Eigen::Matrix<double, NP, 1> Mb = M * b_P;
+    const Eigen::Matrix<double, 1, NP> KM = K_P * M;
+    for (int j = 0; j < NP; ++j) {
+      column[j][power] = Mb(j);
+      row_K[j][power] = KM(j);
+      row_theta[j][power] = M(kTheta, j);
+    }
+  });
+  Polynomial delta{};
+  for (int k = 0; k <= NP; ++k) delta[k] = delta_coefficients[k];
+  Polynomial K_column{};  // K_P adj_P b_P
+  for (int j = 0; j < NP; ++j) add_scaled(K_column, column[j], K_P(j));
+
+  LoopPolynomials r;
+  r.n = L.states;
+  auto times_a = [&](const Polynomial& p) { return actuator ? times_linear(p, g) : p; };
+  auto times_i = [&](const Polynomial& p) { return integrator ? times_linear(p, 0.0) : p; };
+  r.D = times_i(times_a(delta));
+  for (int j = 0; j < NP; ++j) {
+    r.right[plant[j]] = scaled(times_i(column[j]), g);
+    Polynomial left = times_i(row_K[j]);
+    add_scaled(left, row_theta[j], -K_int);
+    r.left[plant[j]] = times_a(left);
+  }
+  if (actuator) {
+    r.right[L.elevator] = scaled(times_i(delta), g);
+    Polynomial left = scaled(times_i(delta), K_act);
+    add_scaled(left, times_i(K_column), 1.0);
+    add_scaled(left, column[kTheta], -K_int);
+    r.left[L.elevator] = left;
+  }
+  if (integrator) {
+    r.right[L.int_theta_error] = scaled(column[kTheta], -g);
+    r.left[L.int_theta_error] = scaled(times_a(delta), K_int);
+  }
+  for (int k = 0; k < r.n; ++k) add_scaled(r.N, r.right[k], -a.K(k));
+  return r;
+}
+
+LoopPolynomials loop_polynomials_of(const Assembly& a) {
+  std::array<int, 5> plant{kV, kAlpha, kQ, kTheta, a.layout.int_speed_error};
+  return a.layout.int_speed_error >= 0 ? loop_polynomials_of_plant<5>(a, plant)
+                                        : loop_polynomials_of_plant<4>(a, plant);
+}
+
+// The modes of the closed loop from its loop polynomials; false (nothing assigned) when the
+// roots do not converge, a root is (nearly) repeated or the participation is degenerate
+// (a closed-loop pole that is also an open-loop pole with no coupling), for the caller's
+// eigen-solver fallback.
+bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
+  const int n = lp.n;
+  double c[kMaxDegree + 1] = {};  // det(sI - A_closed) = D + N
+  for (int k = 0; k <= n; ++k) c[k] = lp.D[k] + lp.N[k];
+  std::complex<double> roots[kMaxDegree];
+  if (!real_polynomial_roots(c, n, roots)) return false;
+  double scale = 0.0;
+  for (int i = 0; i < n; ++i) scale = std::max(scale, magnitude(roots[i]));
+  double sp_share[kMaxDegree] = {}, ph_share[kMaxDegree] = {};
+  for (int i = 0; i < n; ++i) {
+    const std::complex<double> s = roots[i];
+    double closest = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < n; ++j) {
+      if (j != i) closest = std::min(closest, std::norm(s - roots[j]));
+    }
+    if (!(closest > 1e-14 * std::max(1.0, scale * scale))) return false;
+    if (s.imag() < 0.0) continue;  // takes its conjugate partner's shares below
+    double p[kMaxStates], total = 0.0;
+    for (int k = 0; k < n; ++k) {
+      p[k] = magnitude(value_at(lp.left[k], n, s)) * magnitude(value_at(lp.right[k], n, s));
+      total += p[k];
+    }
+    if (!(total > 0.0) || !std::isfinite(total)) return false;
+    sp_share[i] = (p[kAlpha] + p[kQ]) / total;
+    ph_share[i] = (p[kV] + p[kTheta]) / total;
+  }
+  if (!copy_shares_to_conjugates(roots, n, sp_share, ph_share)) return false;
+  modes = modes_from_participation(roots, n, sp_share, ph_share, ModeMethod::loop_polynomial);
+  return true;
+}
+
+Coefficients coefficients_of(const Polynomial& p, int n) {
+  Coefficients c(n + 1);
+  for (int k = 0; k <= n; ++k) c[k] = p[k];
+  return c;
 }
 
 StateSpace system_of(const Assembly& a) {
@@ -329,11 +508,11 @@ namespace {
 ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
                            const RequirementsSpec& requirements) {
   ClosedLoopAnalysis r;
-  const SmallMatrix A_closed = a.A_open + a.b * a.K;
-  r.modes = identify_modes(A_closed);
+  const LoopPolynomials loop = loop_polynomials_of(a);
+  if (!modes_from_loop(loop, r.modes)) r.modes = identify_modes(a.A_open + a.b * a.K);
   r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
                                         requirements.aircraft_class);
-  r.margins = margins_of(a.A_open, a.b, -a.K);
+  r.margins = margins_of_polynomials(coefficients_of(loop.N, loop.n), coefficients_of(loop.D, loop.n));
   return r;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -209,13 +210,38 @@ constexpr GainField kKq{"Kq", &Gains::Kq, &ControllerSpec::Kq};
 constexpr GainField kKpV{"Kp_V", &Gains::Kp_V, &ControllerSpec::Kp_V};
 constexpr GainField kKiV{"Ki_V", &Gains::Ki_V, &ControllerSpec::Ki_V};
 
+// At most N values held in place: a candidate evaluation builds its box without touching
+// the heap.
+template <typename T, std::size_t N>
+class SmallList {
+ public:
+  void push_back(const T& value) {
+    assert(count_ < N);
+    items_[count_++] = value;
+  }
+  std::size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  const T& operator[](std::size_t i) const { return items_[i]; }
+  const T* begin() const { return items_.data(); }
+  const T* end() const { return items_.data() + count_; }
+
+ private:
+  std::array<T, N> items_{};
+  std::size_t count_ = 0;
+};
+
+constexpr std::size_t kMaxGains = 5;                   // Kp, Ki, Kd + Kp_V, Ki_V
+constexpr std::size_t kMaxVariables = 2 + kMaxGains;  // lambda, rho, gains
+
 // The gains the structure uses, in a fixed order.
-std::vector<GainField> structure_gains(const ControllerSpec& controller) {
-  std::vector<GainField> gains;
+SmallList<GainField, kMaxGains> structure_gains(const ControllerSpec& controller) {
+  SmallList<GainField, kMaxGains> gains;
   if (controller.structure == ControllerStructure::pitch_attitude_pid) {
-    gains = {kKp, kKi, kKd};
+    gains.push_back(kKp);
+    gains.push_back(kKi);
+    gains.push_back(kKd);
   } else {
-    gains = {kKq};
+    gains.push_back(kKq);
   }
   if (controller.auto_throttle) {
     gains.push_back(kKpV);
@@ -233,10 +259,10 @@ struct Variable {
 
 // The box of searched variables and the values of everything held fixed.
 struct Box {
-  std::vector<Variable> variables;
-  DesignPoint base;                     // fixed values; searched ones overwritten
-  std::vector<GainField> effort_gains;  // gains counted in the effort
-  std::vector<double> effort_upper;
+  SmallList<Variable, kMaxVariables> variables;
+  DesignPoint base;                               // fixed values; searched ones overwritten
+  SmallList<GainField, kMaxGains> effort_gains;  // gains counted in the effort
+  SmallList<double, kMaxGains> effort_upper;
 
   double& slot(DesignPoint& p, const Variable& v) const {
     if (v.gain) return p.gains.*(v.gain);
@@ -283,8 +309,7 @@ Box make_box(const DesignOptions& o, const OperatingPoint& point) {
     add(Variable{nullptr, false, o.lambda_lower, o.lambda_upper}, box.base.lambda);
     add(Variable{nullptr, true, o.rho_lower, o.rho_upper}, box.base.rho);
   }
-  const std::vector<GainField> gains = structure_gains(o.controller);
-  for (const GainField& g : gains) {
+  for (const GainField& g : structure_gains(o.controller)) {
     const GainBounds& b = o.controller.*(g.bounds);
     if (!o.fix_gains) add(Variable{g.gain, false, b.lower, b.upper}, box.base.gains.*(g.gain));
     box.effort_gains.push_back(g);

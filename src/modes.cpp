@@ -324,16 +324,7 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
     sp_share[i] = (p[1] + p[2]) / total;
     ph_share[i] = (p[0] + p[3]) / total;
   }
-  for (int i = 0; i < N; ++i) {
-    if (!(roots[i].imag() < 0.0)) continue;
-    int partner = -1;
-    for (int j = 0; j < N; ++j) {
-      if (roots[j] == std::conj(roots[i])) partner = j;
-    }
-    if (partner < 0) return false;
-    sp_share[i] = sp_share[partner];
-    ph_share[i] = ph_share[partner];
-  }
+  if (!copy_shares_to_conjugates(roots, N, sp_share.data(), ph_share.data())) return false;
   result.method = ModeMethod::polynomial;
   result.eigenvalues.resize(N);
   for (int i = 0; i < N; ++i) result.eigenvalues[i] = roots[i];
@@ -353,6 +344,44 @@ ModeAnalysis identify_modes_small(const Eigen::Ref<const Eigen::MatrixXd>& A_in)
 }
 
 }  // namespace
+
+bool copy_shares_to_conjugates(const std::complex<double>* roots, int n,
+                               double* short_period_share, double* phugoid_share) {
+  for (int i = 0; i < n; ++i) {
+    if (!(roots[i].imag() < 0.0)) continue;
+    int partner = -1;
+    for (int j = 0; j < n; ++j) {
+      if (roots[j] == std::conj(roots[i])) partner = j;
+    }
+    if (partner < 0) return false;
+    short_period_share[i] = short_period_share[partner];
+    phugoid_share[i] = phugoid_share[partner];
+  }
+  return true;
+}
+
+ModeAnalysis modes_from_participation(const std::complex<double>* eigenvalues, int n,
+                                      const double* short_period_share,
+                                      const double* phugoid_share, ModeMethod method) {
+  if (n < 1 || n > kMaxModeStates) {
+    throw std::invalid_argument("modes_from_participation: 1 to " +
+                                std::to_string(kMaxModeStates) + " eigenvalues; got " +
+                                std::to_string(n));
+  }
+  ModeAnalysis result;
+  result.method = method;
+  result.eigenvalues.resize(n);
+  std::array<double, kMaxStates> sp_share{}, ph_share{};
+  for (int i = 0; i < n; ++i) {
+    result.eigenvalues[i] = eigenvalues[i];
+    sp_share[i] = short_period_share[i];
+    ph_share[i] = phugoid_share[i];
+  }
+  result.max_real_part = result.eigenvalues.real().maxCoeff();
+  result.stable = result.max_real_part < 0.0;
+  assign_modes(sp_share, ph_share, result);
+  return result;
+}
 
 ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   if (A.rows() != A.cols() || A.rows() < 1 || A.rows() > kMaxModeStates) {

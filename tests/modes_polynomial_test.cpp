@@ -14,31 +14,14 @@
 #include "morphfq/modes.hpp"
 #include "morphfq/open_loop.hpp"
 #include "morphfq/problem.hpp"
+#include "support/eigen_reference.hpp"
 
 namespace morphfq {
 namespace {
 
-// The share of root s in (alpha, q) and in (V, theta) from the eigenvectors.
-struct Shares {
-  double short_period = 0.0, phugoid = 0.0;
-};
-Shares eigenvector_shares(const Eigen::MatrixXd& A, std::complex<double> s) {
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(A, true);
-  const Eigen::MatrixXcd right = solver.eigenvectors();
-  const Eigen::MatrixXcd left = right.inverse();
-  Eigen::Index i = 0;
-  (solver.eigenvalues().array() - s).abs().minCoeff(&i);
-  double total = 0.0, p[16] = {};
-  for (Eigen::Index k = 0; k < A.rows(); ++k) {
-    p[k] = std::abs(left(i, k) * right(k, i));
-    total += p[k];
-  }
-  return {(p[1] + p[2]) / total, (p[0] + p[3]) / total};
-}
-
-double distance_to_set(std::complex<double> s, const Eigen::VectorXcd& set) {
-  return (set.array() - s).abs().minCoeff();
-}
+using test::distance_to_set;
+using test::eigenvector_shares;
+using test::Shares;
 
 // Closed loops of the default aircraft over its morphing box with random PID gains, with the
 // actuator (6 states) and with auto-throttle as well (7 states).

@@ -58,8 +58,11 @@ TEST_F(ValidationTest, DefaultDesignPassesWithStatedTolerances) {
                                        std::pair{&v.short_period, &cl.modes.short_period}}) {
     EXPECT_TRUE(validated->found);
     EXPECT_TRUE(validated->passed);
-    EXPECT_EQ(validated->zeta_eig, eig->zeta);
-    EXPECT_EQ(validated->wn_eig, eig->wn_rad_s);
+    // Validation's eigen-analysis is identify_modes on the assembled closed-loop A; the
+    // design's is the loop-polynomial analysis (analyze_closed_loop): two methods that must
+    // agree to round-off.
+    EXPECT_NEAR(validated->zeta_eig, eig->zeta, 1e-10 * eig->zeta);
+    EXPECT_NEAR(validated->wn_eig, eig->wn_rad_s, 1e-10 * eig->wn_rad_s);
     EXPECT_NEAR(validated->zeta_sim, eig->zeta, 0.02 * eig->zeta);
     EXPECT_NEAR(validated->wn_sim, eig->wn_rad_s, 0.02 * eig->wn_rad_s);
     EXPECT_EQ(validated->tolerance, 0.02);

@@ -36,6 +36,7 @@ enum class ModeMethod {
   quartic,      ///< 4 x 4: closed-form quartic roots, adjugate participation
   polynomial,   ///< 5 to 7 states: La Budde polynomial, Aberth roots, adjugate participation
   eigen_solver, ///< Eigen's EigenSolver with eigenvectors (other sizes, repeated roots)
+  loop_polynomial, ///< a closed loop from its loop polynomials D + N (analyze_closed_loop)
 };
 
 /// Phugoid and short period of a (possibly augmented) longitudinal system.
@@ -56,6 +57,20 @@ struct ModeAnalysis {
 /// A is n x n with 4 <= n <= kMaxModeStates for mode naming (1 <= n < 4: eigenvalues only);
 /// throws std::invalid_argument for any other shape.
 ModeAnalysis identify_modes(const Eigen::Ref<const Eigen::MatrixXd>& A);
+
+/// The modes among given eigenvalues (conjugate pairs and real roots) from each root's
+/// participation share in the short-period states (alpha, q) and in the phugoid states
+/// (V, theta), named as identify_modes names them; sets eigenvalues, stability and `method`.
+/// 1 <= n <= kMaxModeStates.
+ModeAnalysis modes_from_participation(const std::complex<double>* eigenvalues, int n,
+                                      const double* short_period_share,
+                                      const double* phugoid_share, ModeMethod method);
+
+/// For roots in exact conjugate pairs (as real_polynomial_roots returns them): gives each
+/// root below the real axis the shares of its partner above, which are equal for a real
+/// matrix. Returns false when a root below the axis has no exact partner.
+bool copy_shares_to_conjugates(const std::complex<double>* roots, int n,
+                               double* short_period_share, double* phugoid_share);
 
 /// Mode figures from two roots (a conjugate pair or two real roots).
 Mode mode_from_roots(std::complex<double> s1, std::complex<double> s2);
