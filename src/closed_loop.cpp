@@ -285,14 +285,32 @@ void add_scaled(Polynomial& to, const Polynomial& p, double f) {
   for (int k = 0; k <= kMaxDegree; ++k) to[k] += f * p[k];
 }
 
-std::complex<double> value_at(const Polynomial& p, int degree, std::complex<double> s) {
-  double re = p[degree], im = 0.0;
-  for (int k = degree - 1; k >= 0; --k) {
-    const double next_re = re * s.real() - im * s.imag() + p[k];
-    im = re * s.imag() + im * s.real();
-    re = next_re;
+// |p_j(s)| for `count` real polynomials of degree <= `degree` stored coefficient-major
+// (coefficients[k][j]: s^k in p_j), side by side. For s = x + iy the remainder of p on
+// division by s^2 - 2x s + |s|^2 (zero at s) gives u_k = p_k + 2x u_(k+1) - |s|^2 u_(k+2) and
+// p(s) = u_0 - x u_1 + i y u_1.
+constexpr int kMaxResolventPolynomials = 2 * kMaxStates;
+void magnitudes_at(const double (*coefficients)[kMaxResolventPolynomials], int degree, int count,
+                   std::complex<double> s, double* magnitude_out) {
+  const double x = s.real(), y = s.imag(), t = 2.0 * x, r = x * x + y * y;
+  double u1[kMaxResolventPolynomials], u2[kMaxResolventPolynomials];
+  for (int j = 0; j < count; ++j) {
+    u1[j] = coefficients[degree][j];
+    u2[j] = 0.0;
   }
-  return {re, im};
+  for (int k = degree - 1; k >= 1; --k) {
+    for (int j = 0; j < count; ++j) {
+      const double u = coefficients[k][j] + t * u1[j] - r * u2[j];
+      u2[j] = u1[j];
+      u1[j] = u;
+    }
+  }
+  for (int j = 0; j < count; ++j) {
+    const double re = (degree >= 1 ? coefficients[0][j] + t * u1[j] - r * u2[j] : u1[j]) -
+                      (degree >= 1 ? x * u1[j] : 0.0);
+    const double im = degree >= 1 ? y * u1[j] : 0.0;
+    magnitude_out[j] = std::sqrt(re * re + im * im);
+  }
 }
 
 struct LoopPolynomials {
@@ -382,6 +400,14 @@ bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
   double scale = 0.0;
   for (int i = 0; i < n; ++i) scale = std::max(scale, magnitude(roots[i]));
   double sp_share[kMaxDegree] = {}, ph_share[kMaxDegree] = {};
+  // The left (columns 0..n-1) and right (n..2n-1) resolvent polynomials, coefficient-major.
+  double resolvent[kMaxDegree + 1][kMaxResolventPolynomials];
+  for (int k = 0; k <= n; ++k) {
+    for (int j = 0; j < n; ++j) {
+      resolvent[k][j] = lp.left[j][k];
+      resolvent[k][n + j] = lp.right[j][k];
+    }
+  }
   for (int i = 0; i < n; ++i) {
     const std::complex<double> s = roots[i];
     double closest = std::numeric_limits<double>::infinity();
@@ -390,9 +416,10 @@ bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
     }
     if (!(closest > 1e-14 * std::max(1.0, scale * scale))) return false;
     if (s.imag() < 0.0) continue;  // takes its conjugate partner's shares below
-    double p[kMaxStates], total = 0.0;
+    double size[kMaxResolventPolynomials], p[kMaxStates], total = 0.0;
+    magnitudes_at(resolvent, n, 2 * n, s, size);
     for (int k = 0; k < n; ++k) {
-      p[k] = magnitude(value_at(lp.left[k], n, s)) * magnitude(value_at(lp.right[k], n, s));
+      p[k] = size[k] * size[n + k];
       total += p[k];
     }
     if (!(total > 0.0) || !std::isfinite(total)) return false;

@@ -225,6 +225,7 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
     for (int i = 0; i < degree; ++i) sum_re[i] = sum_im[i] = 0.0;
     for (int i = 0; i < degree; ++i) {
       for (int j = i + 1; j < degree; ++j) {
+        if (!active[i] && !active[j]) continue;  // neither sum is used
         const double dr = z[i].real() - z[j].real(), di = z[i].imag() - z[j].imag();
         const double inverse = 1.0 / (dr * dr + di * di);  // 1/d = conj(d) / |d|^2
         sum_re[i] += dr * inverse;
@@ -285,15 +286,21 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 double root_in_bracket(const double* p, int degree, double a, double b, double fa,
                        double tolerance) {
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
-  double x = split(a, b);
+  double x = split(a, b), last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
-    double value = p[degree], slope = 0.0, size = std::abs(p[degree]);
+    double value = p[degree], slope = 0.0;
     for (int k = degree - 1; k >= 0; --k) {
       slope = slope * x + value;
       value = value * x + p[k];
-      size = size * x + std::abs(p[k]);
     }
-    if (std::abs(value) <= round_off * size) return x;
+    // The round-off bound only matters once the steps are small.
+    if (last_step <= 1e-6 * x) {
+      double size = std::abs(p[degree]);
+      for (int k = degree - 1; k >= 0; --k) size = size * x + std::abs(p[k]);
+      if (std::abs(value) <= round_off * size) return x;
+    } else if (value == 0.0) {
+      return x;
+    }
     if ((value < 0.0) == (fa < 0.0)) {
       a = x;
     } else {
@@ -301,7 +308,8 @@ double root_in_bracket(const double* p, int degree, double a, double b, double f
     }
     double next = slope != 0.0 ? x - value / slope : a;
     if (!(next > a && next < b)) next = split(a, b);
-    if (std::abs(next - x) <= tolerance * next || b - a <= tolerance * b) return next;
+    last_step = std::abs(next - x);
+    if (last_step <= tolerance * next || b - a <= tolerance * b) return next;
     x = next;
   }
   return x;
