@@ -52,10 +52,24 @@ void BM_EvaluateClosedLoop(benchmark::State& state) {
     benchmark::DoNotOptimize(
         evaluate_closed_loop(s.open, s.options.controller, s.gains, s.problem.requirements));
   }
-  state.SetLabel("assembly + identify_modes (6x6) + levels + margins");
+  state.SetLabel("analyze_closed_loop + the named closed-loop StateSpace");
 }
 BENCHMARK(BM_EvaluateClosedLoop);
 
+// The closed-loop part of the search kernel: loop polynomials of the plant block, roots of
+// D + N, resolvent participation, levels and margins (no named StateSpace).
+void BM_AnalyzeClosedLoop(benchmark::State& state) {
+  const auto& s = setup();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        analyze_closed_loop(s.open, s.options.controller, s.gains, s.problem.requirements));
+  }
+  state.SetLabel("loop polynomials + modes + levels + margins");
+}
+BENCHMARK(BM_AnalyzeClosedLoop);
+
+// The general paths on the assembled closed loop, for comparison: identify_modes on the 6 x 6
+// A and loop_margins on the whole loop at the actuator input.
 void BM_ClosedLoopSystem(benchmark::State& state) {
   const auto& s = setup();
   for (auto _ : state) {

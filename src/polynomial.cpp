@@ -10,9 +10,6 @@
 #include "morphfq/units.hpp"
 
 namespace morphfq {
-#ifdef LAB
-long lab_sweeps = 0;
-#endif
 
 Eigen::VectorXd characteristic_polynomial(const Eigen::MatrixXd& A) {
   // Faddeev-LeVerrier: M_0 = 0, c_n = 1; M_k = A M_{k-1} + c_{n-k+1} I,
@@ -216,9 +213,6 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
   for (int i = 0; i < degree; ++i) active[i] = true;
   bool converged = false;
   for (int sweep = 0; sweep < 60 && !converged; ++sweep) {
-#ifdef LAB
-    ++lab_sweeps;
-#endif
     Complex value[kMaxRootDegree], slope[kMaxRootDegree];
     values_and_slopes(p, dp, degree, z, value, slope);
     double sum_re[kMaxRootDegree], sum_im[kMaxRootDegree];  // sum 1/(z_i - z_j)
