@@ -397,8 +397,7 @@ bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
   for (int k = 0; k <= n; ++k) c[k] = lp.D[k] + lp.N[k];
   std::complex<double> roots[kMaxDegree];
   if (!real_polynomial_roots(c, n, roots)) return false;
-  double scale = 0.0;
-  for (int i = 0; i < n; ++i) scale = std::max(scale, magnitude(roots[i]));
+  if (!roots_are_distinct(roots, n)) return false;
   double sp_share[kMaxDegree] = {}, ph_share[kMaxDegree] = {};
   // The left (columns 0..n-1) and right (n..2n-1) resolvent polynomials, coefficient-major.
   double resolvent[kMaxDegree + 1][kMaxResolventPolynomials];
@@ -410,11 +409,6 @@ bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
   }
   for (int i = 0; i < n; ++i) {
     const std::complex<double> s = roots[i];
-    double closest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < n; ++j) {
-      if (j != i) closest = std::min(closest, std::norm(s - roots[j]));
-    }
-    if (!(closest > 1e-14 * std::max(1.0, scale * scale))) return false;
     if (s.imag() < 0.0) continue;  // takes its conjugate partner's shares below
     double size[kMaxResolventPolynomials], p[kMaxStates], total = 0.0;
     magnitudes_at(resolvent, n, 2 * n, s, size);

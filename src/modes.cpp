@@ -197,12 +197,8 @@ bool identify_modes_quartic(const Eigen::Matrix4d& A, ModeAnalysis& result) {
     sp_share[i] = (p[1] + p[2]) / total;
     ph_share[i] = (p[0] + p[3]) / total;
   }
-  result.method = ModeMethod::quartic;
-  result.eigenvalues.resize(4);
-  for (int i = 0; i < 4; ++i) result.eigenvalues[i] = roots[i];
-  result.max_real_part = result.eigenvalues.real().maxCoeff();
-  result.stable = result.max_real_part < 0.0;
-  assign_modes(sp_share, ph_share, result);
+  result = modes_from_participation(roots.data(), 4, sp_share.data(), ph_share.data(),
+                                    ModeMethod::quartic);
   return true;
 }
 
@@ -286,21 +282,14 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
     for (int i = 0; i < N; ++i) adjugate_diagonal[k - 1][i] = M(i, i);
   });
 
+  // A (near) repeated root, where p'(s_i) vanishes, has no participation factors.
+  if (!roots_are_distinct(roots, N)) return false;
   std::array<double, kMaxStates> sp_share{}, ph_share{};
-  double scale = 0.0;
-  for (int i = 0; i < N; ++i) scale = std::max(scale, magnitude(roots[i]));
   for (int i = 0; i < N; ++i) {
     const std::complex<double> s = roots[i];
     // The roots come in exact conjugate pairs (real_polynomial_roots), whose shares are equal:
     // a root below the real axis takes its partner's.
     if (s.imag() < 0.0) continue;
-    // A (near) repeated root, where p'(s_i) = prod_(j != i) (s_i - s_j) vanishes, has no
-    // participation factors.
-    double closest = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < N; ++j) {
-      if (j != i) closest = std::min(closest, std::norm(s - roots[j]));
-    }
-    if (!(closest > 1e-14 * std::max(1.0, scale * scale))) return false;
     // The shares are ratios of the p_ki of one root: the common factor 1/p'(s_i) cancels,
     // leaving |adj(s_i I - A)_kk|, evaluated for all k at once (Horner in s_i).
     double value_re[N], value_im[N];
@@ -325,12 +314,8 @@ bool identify_modes_polynomial(const Eigen::Matrix<double, N, N>& A, ModeAnalysi
     ph_share[i] = (p[0] + p[3]) / total;
   }
   if (!copy_shares_to_conjugates(roots, N, sp_share.data(), ph_share.data())) return false;
-  result.method = ModeMethod::polynomial;
-  result.eigenvalues.resize(N);
-  for (int i = 0; i < N; ++i) result.eigenvalues[i] = roots[i];
-  result.max_real_part = result.eigenvalues.real().maxCoeff();
-  result.stable = result.max_real_part < 0.0;
-  assign_modes(sp_share, ph_share, result);
+  result = modes_from_participation(roots, N, sp_share.data(), ph_share.data(),
+                                    ModeMethod::polynomial);
   return true;
 }
 

@@ -259,6 +259,18 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
   return make_conjugate_pairs(z, degree, 1e-6);
 }
 
+bool roots_are_distinct(const std::complex<double>* roots, int n) {
+  double scale = 0.0;
+  for (int i = 0; i < n; ++i) scale = std::max(scale, magnitude(roots[i]));
+  const double limit = 1e-14 * std::max(1.0, scale * scale);  // squared distance
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (!(std::norm(roots[i] - roots[j]) > limit)) return false;
+    }
+  }
+  return true;
+}
+
 namespace {
 
 // p at count points at once: Horner's rule with the chains side by side.

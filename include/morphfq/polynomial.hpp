@@ -26,6 +26,11 @@ inline constexpr int kMaxRootDegree = 16;
 /// does not converge in 60 sweeps, for example at a multiple root.
 bool real_polynomial_roots(const double* p, int degree, std::complex<double>* roots);
 
+/// True when every two of the n roots are more than 1e-7 max(1, max_i |root_i|) apart: no
+/// (near) repeated root, where p'(s_i) = prod_(j != i) (s_i - s_j) vanishes and formulas
+/// that divide by it (adjugate participation factors) break down.
+bool roots_are_distinct(const std::complex<double>* roots, int n);
+
 /// The positive real roots of the real polynomial sum_k p[k] x^k (ascending, 0 <= degree <=
 /// kMaxRootDegree; leading zero coefficients and roots at x = 0 are dropped), ascending, each
 /// to 1e-13 relative or to round-off: p's critical points (found the same way, recursively)
