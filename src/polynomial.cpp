@@ -1,6 +1,8 @@
 #include "morphfq/polynomial.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -38,6 +40,28 @@ Eigen::VectorXcd polynomial_roots(const Eigen::VectorXd& p) {
 namespace {
 
 using Complex = std::complex<double>;
+
+// The binary exponent of a finite x > 0 from its bits: floor(log2 x) for a normal number and
+// -1023 (above the true exponent) for a subnormal one. ilogb without the library call.
+int binary_exponent(double x) {
+  return int((std::bit_cast<std::uint64_t>(x) >> 52) & 0x7ff) - 1023;
+}
+
+// log2 x for a finite x > 0, to within 0.09: the exponent plus the mantissa's linear part,
+// floor(log2 x) + (x / 2^floor(log2 x) - 1). Enough for starting radii.
+double rough_log2(double x) {
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  const double mantissa =
+      std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);  // in [1, 2)
+  return double(int((bits >> 52) & 0x7ff) - 1023) + (mantissa - 1.0);
+}
+
+// The inverse of rough_log2: 2^floor(y) (1 + y - floor(y)), for |y| < 1000.
+double rough_exp2(double y) {
+  const double whole = std::floor(y);
+  return std::ldexp(1.0 + (y - whole), int(whole));
+}
+
 
 Complex quartic_value(const Complex& s, double a3, double a2, double a1, double a0) {
   return (((s + a3) * s + a2) * s + a1) * s + a0;
@@ -79,7 +103,7 @@ void aberth_start(const double* p, int degree, Complex* z) {
   double log_size[kMaxRootDegree + 1];
   int hull[kMaxRootDegree + 1], count = 0;
   for (int k = 0; k <= degree; ++k) {
-    log_size[k] = p[k] != 0.0 ? std::log(std::abs(p[k])) : -std::numeric_limits<double>::infinity();
+    log_size[k] = p[k] != 0.0 ? rough_log2(std::abs(p[k])) : -std::numeric_limits<double>::infinity();
     if (p[k] == 0.0) continue;
     while (count >= 2) {
       const int a = hull[count - 2], b = hull[count - 1];
@@ -97,7 +121,7 @@ void aberth_start(const double* p, int degree, Complex* z) {
   int next = 0;
   for (int e = 0; e + 1 < count; ++e) {
     const int a = hull[e], b = hull[e + 1], m = b - a;
-    const double radius = std::exp((log_size[a] - log_size[b]) / m);
+    const double radius = rough_exp2((log_size[a] - log_size[b]) / m);
     const Complex turn = radius * offset * unit.table[degree][e];
     for (int j = 0; j < m; ++j) z[next++] = turn * unit.table[m][j];
   }
@@ -145,8 +169,10 @@ bool make_conjugate_pairs(Complex* z, int n, double pair_tolerance) {
 // four real operations per coefficient instead of Horner's eight in complex arithmetic; the
 // same for p' from its coefficients dp. The roots are evaluated side by side, so the chains
 // overlap.
-void values_and_slopes(const double* p, const double* dp, int degree, const Complex* z,
+template <int Fixed>
+void values_and_slopes(const double* p, const double* dp, int runtime_degree, const Complex* z,
                        Complex* value, Complex* slope) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   double x[kMaxRootDegree], y[kMaxRootDegree], t[kMaxRootDegree], r[kMaxRootDegree];
   double u1[kMaxRootDegree], u2[kMaxRootDegree], v1[kMaxRootDegree], v2[kMaxRootDegree];
   for (int i = 0; i < degree; ++i) {
@@ -188,18 +214,14 @@ void values_and_slopes(const double* p, const double* dp, int degree, const Comp
 
 }  // namespace
 
-bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<double>* roots) {
-  if (degree_in < 1 || degree_in > kMaxRootDegree || p_in[degree_in] == 0.0) return false;
-  // Roots at the origin (p_0 = p_1 = ... = 0) exactly; Aberth on the rest.
-  int zeros = 0;
-  while (zeros < degree_in && p_in[zeros] == 0.0) roots[zeros++] = 0.0;
-  const double* p = p_in + zeros;
-  const int degree = degree_in - zeros;
-  Complex* z = roots + zeros;
-  if (degree == 0) return true;
-  for (int k = 0; k <= degree; ++k) {
-    if (!std::isfinite(p[k])) return false;
-  }
+namespace {
+
+// Aberth's iteration on p (degree >= 1, finite) from its starts in z, one Newton step on every
+// root, and the conjugate clean-up. Fixed > 0 is the degree known at compile time (loops
+// unrolled); 0 takes runtime_degree.
+template <int Fixed>
+bool aberth(const double* p, int runtime_degree, Complex* z) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   aberth_start(p, degree, z);
   double dp[kMaxRootDegree];  // p'
   for (int k = 1; k <= degree; ++k) dp[k - 1] = k * p[k];
@@ -214,7 +236,7 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
   bool converged = false;
   for (int sweep = 0; sweep < 60 && !converged; ++sweep) {
     Complex value[kMaxRootDegree], slope[kMaxRootDegree];
-    values_and_slopes(p, dp, degree, z, value, slope);
+    values_and_slopes<Fixed>(p, dp, degree, z, value, slope);
     double sum_re[kMaxRootDegree], sum_im[kMaxRootDegree];  // sum 1/(z_i - z_j)
     for (int i = 0; i < degree; ++i) sum_re[i] = sum_im[i] = 0.0;
     for (int i = 0; i < degree; ++i) {
@@ -248,7 +270,7 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
   if (!converged) return false;
   // One Newton step on every root.
   Complex value[kMaxRootDegree], slope[kMaxRootDegree];
-  values_and_slopes(p, dp, degree, z, value, slope);
+  values_and_slopes<Fixed>(p, dp, degree, z, value, slope);
   for (int i = 0; i < degree; ++i) {
     if (slope[i] != 0.0) {
       const Complex step = value[i] / slope[i];
@@ -257,6 +279,30 @@ bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<doubl
   }
   // A real polynomial: near-real roots real, the others exact conjugate pairs.
   return make_conjugate_pairs(z, degree, 1e-6);
+}
+
+}  // namespace
+
+bool real_polynomial_roots(const double* p_in, int degree_in, std::complex<double>* roots) {
+  if (degree_in < 1 || degree_in > kMaxRootDegree || p_in[degree_in] == 0.0) return false;
+  // Roots at the origin (p_0 = p_1 = ... = 0) exactly; Aberth on the rest.
+  int zeros = 0;
+  while (zeros < degree_in && p_in[zeros] == 0.0) roots[zeros++] = 0.0;
+  const double* p = p_in + zeros;
+  const int degree = degree_in - zeros;
+  Complex* z = roots + zeros;
+  if (degree == 0) return true;
+  for (int k = 0; k <= degree; ++k) {
+    if (!std::isfinite(p[k])) return false;
+  }
+  // The closed loops' degrees (4 to 7) unrolled; the rest general.
+  switch (degree) {
+    case 4: return aberth<4>(p, degree, z);
+    case 5: return aberth<5>(p, degree, z);
+    case 6: return aberth<6>(p, degree, z);
+    case 7: return aberth<7>(p, degree, z);
+    default: return aberth<0>(p, degree, z);
+  }
 }
 
 bool roots_are_distinct(const std::complex<double>* roots, int n) {
@@ -274,7 +320,9 @@ bool roots_are_distinct(const std::complex<double>* roots, int n) {
 namespace {
 
 // p at count points at once: Horner's rule with the chains side by side.
-void values_at(const double* p, int degree, const double* x, int count, double* value) {
+template <int Fixed>
+void values_at(const double* p, int runtime_degree, const double* x, int count, double* value) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   for (int i = 0; i < count; ++i) value[i] = p[degree];
   for (int k = degree - 1; k >= 0; --k) {
     for (int i = 0; i < count; ++i) value[i] = value[i] * x[i] + p[k];
@@ -289,8 +337,10 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // (p(a) = fa): Newton's method safeguarded by splitting. Stops when the step is below
 // `tolerance` relative, or when |p(x)| is within Horner's round-off bound
 // 2 d eps sum_k |p_k| x^k, where the sign of p(x) means nothing and further steps only wander.
-double root_in_bracket(const double* p, int degree, double a, double b, double fa,
+template <int Fixed>
+double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
                        double tolerance) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
   double x = split(a, b), last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
@@ -328,8 +378,11 @@ constexpr double kCriticalPointTolerance = 1e-9;
 // The real roots of p (degree >= 1, p[degree] != 0) in (lo, hi), 0 < lo, ascending: the roots
 // of p' split (lo, hi) into intervals on which p is monotone, each holding at most one root.
 // A root where p touches zero without crossing is kept only when it is exactly zero.
-int real_roots_between(const double* p, int degree, double lo, double hi, double tolerance,
-                       double* roots) {
+// Fixed > 0 is the degree known at compile time (loops unrolled); 0 takes runtime_degree.
+template <int Fixed>
+int real_roots_between(const double* p, int runtime_degree, double lo, double hi,
+                       double tolerance, double* roots) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   if (degree == 1) {
     const double root = -p[0] / p[1];
     if (!(root > lo && root < hi)) return 0;
@@ -346,19 +399,20 @@ int real_roots_between(const double* p, int degree, double lo, double hi, double
     double derivative[kMaxRootDegree];
     for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * p[k];
     critical_count =
-        real_roots_between(derivative, degree - 1, lo, hi, kCriticalPointTolerance, ends + 1);
+        real_roots_between<(Fixed > 0 ? Fixed - 1 : 0)>(derivative, degree - 1, lo, hi,
+                                                         kCriticalPointTolerance, ends + 1);
   }
   ends[0] = lo;
   ends[critical_count + 1] = hi;
   double value[kMaxRootDegree + 1];
-  values_at(p, degree, ends, critical_count + 2, value);
+  values_at<Fixed>(p, degree, ends, critical_count + 2, value);
   int count = 0;
   for (int i = 0; i <= critical_count; ++i) {
     const double fa = value[i], fb = value[i + 1];
     if (fb == 0.0 && i < critical_count) {
       roots[count++] = ends[i + 1];
     } else if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
-      roots[count++] = root_in_bracket(p, degree, ends[i], ends[i + 1], fa, tolerance);
+      roots[count++] = root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance);
     }
   }
   return count;
@@ -367,18 +421,24 @@ int real_roots_between(const double* p, int degree, double lo, double hi, double
 // Fujiwara's bound on the magnitude of every root of sum p_k x^k,
 //   2 max(|p_(d-1)/p_d|, |p_(d-2)/p_d|^(1/2), ..., |p_0/(2 p_d)|^(1/d)),
 // with each term rounded up to a power of two from its binary exponent (no pow):
-// r < 2^(e+1) gives r^(1/m) < 2^ceil((e+1)/m).
+// r < 2^(e+1) gives r^(1/m) < 2^ceil((e+1)/m). An overflowing ratio (exponent 1024) still
+// gives a bound; so does a subnormal one (exponent -1023 over-estimates it).
 double root_magnitude_bound(const double* p, int degree) {
   int exponent = std::numeric_limits<int>::min();
+  const double scale = 1.0 / std::abs(p[degree]);
   for (int k = 0; k < degree; ++k) {
-    const double ratio = std::abs(p[k] / p[degree]) * (k == 0 ? 0.5 : 1.0);
+    const double ratio = std::abs(p[k]) * scale * (k == 0 ? 0.5 : 1.0);
     if (ratio == 0.0) continue;
     const int m = degree - k;
-    const int e = std::ilogb(ratio) + 1;
+    const int e = binary_exponent(ratio) + 1;
     const int up = e >= 0 ? (e + m - 1) / m : -((-e) / m);
     exponent = std::max(exponent, up);
   }
-  return exponent == std::numeric_limits<int>::min() ? 0.0 : std::ldexp(2.0, exponent);
+  if (exponent == std::numeric_limits<int>::min()) return 0.0;
+  // 2^(exponent + 1), built from its bits when it is a normal number.
+  const int biased = exponent + 1 + 1023;
+  if (biased < 1 || biased > 2046) return std::ldexp(2.0, exponent);
+  return std::bit_cast<double>(std::uint64_t(biased) << 52);
 }
 
 }  // namespace
@@ -403,7 +463,18 @@ int positive_real_roots(const double* coefficients, int degree, double* roots) {
   // reciprocals.
   const double upper = root_magnitude_bound(p, degree);
   const double lower = 1.0 / root_magnitude_bound(reversed, degree);
-  return real_roots_between(p, degree, 0.5 * lower, 2.0 * upper, kRootTolerance, roots);
+  const double lo = 0.5 * lower, hi = 2.0 * upper;
+  // The margin polynomials' degrees (up to 7) unrolled; the rest general.
+  switch (degree) {
+    case 1: return real_roots_between<1>(p, degree, lo, hi, kRootTolerance, roots);
+    case 2: return real_roots_between<2>(p, degree, lo, hi, kRootTolerance, roots);
+    case 3: return real_roots_between<3>(p, degree, lo, hi, kRootTolerance, roots);
+    case 4: return real_roots_between<4>(p, degree, lo, hi, kRootTolerance, roots);
+    case 5: return real_roots_between<5>(p, degree, lo, hi, kRootTolerance, roots);
+    case 6: return real_roots_between<6>(p, degree, lo, hi, kRootTolerance, roots);
+    case 7: return real_roots_between<7>(p, degree, lo, hi, kRootTolerance, roots);
+    default: return real_roots_between<0>(p, degree, lo, hi, kRootTolerance, roots);
+  }
 }
 
 std::array<std::complex<double>, 4> quartic_roots(double a3, double a2, double a1, double a0) {

@@ -152,6 +152,21 @@ TEST(Polynomial, PositiveRealRootsDropRootsAtZeroAndLeadingZeros) {
   EXPECT_EQ(positive_real_roots(no_positive, 2, roots), 0);
 }
 
+// The root bounds come from the coefficients' binary exponents: roots 120 decades apart with
+// a negative root and a complex pair (degree 5: p(x) stays finite), and 300 decades apart
+// (degree 2), are all bracketed and found.
+TEST(Polynomial, PositiveRealRootsOverHundredsOfDecades) {
+  const std::vector<double> p = real_from_factors({1e-60, 1e60, -3.0}, {{1.0, 7.0}}, 2.0);
+  double roots[16];
+  ASSERT_EQ(positive_real_roots(p.data(), int(p.size()) - 1, roots), 2);
+  EXPECT_NEAR(roots[0], 1e-60, 1e-13 * 1e-60);
+  EXPECT_NEAR(roots[1], 1e60, 1e-13 * 1e60);
+  const double quadratic[3] = {1.0, -(1e150 + 1e-150), 1.0};  // (x - 1e-150)(x - 1e150)
+  ASSERT_EQ(positive_real_roots(quadratic, 2, roots), 2);
+  EXPECT_NEAR(roots[0], 1e-150, 1e-13 * 1e-150);
+  EXPECT_NEAR(roots[1], 1e150, 1e-13 * 1e150);
+}
+
 // Against the companion matrix: random polynomials whose positive real roots are spread over
 // five decades and separated by at least a factor 1.5, mixed with negative roots and complex
 // pairs, degree 2 to 9, with wildly scaled coefficients.
