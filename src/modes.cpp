@@ -47,9 +47,11 @@ Mode mode_from_roots(std::complex<double> s1, std::complex<double> s2) {
 
 namespace {
 
+// A (short period, phugoid) candidate pair. Trivially constructible: assign_modes keeps up to
+// kMaxCandidates of them on the stack and fills only the first `count`.
 struct Candidate {
-  int i = -1, j = -1;  // eigenvalue indices
-  double sp = 0.0, ph = 0.0;
+  int i, j;  // eigenvalue indices
+  double sp, ph;
 };
 
 constexpr int kMaxStates = kMaxModeStates;
@@ -65,7 +67,7 @@ void assign_modes(const std::array<double, kMaxStates>& sp_share,
                   const std::array<double, kMaxStates>& ph_share, ModeAnalysis& result) {
   const int n = int(result.eigenvalues.size());
   const auto& ev = result.eigenvalues;
-  std::array<Candidate, kMaxCandidates> candidates;
+  Candidate candidates[kMaxCandidates];
   int count = 0;
   std::array<bool, kMaxStates> paired{};
   for (int i = 0; i < n; ++i) {

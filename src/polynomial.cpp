@@ -173,8 +173,9 @@ template <int Fixed>
 void values_and_slopes(const double* p, const double* dp, int runtime_degree, const Complex* z,
                        Complex* value, Complex* slope) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
-  double x[kMaxRootDegree], y[kMaxRootDegree], t[kMaxRootDegree], r[kMaxRootDegree];
-  double u1[kMaxRootDegree], u2[kMaxRootDegree], v1[kMaxRootDegree], v2[kMaxRootDegree];
+  constexpr int kCapacity = Fixed > 0 ? Fixed : kMaxRootDegree;
+  double x[kCapacity], y[kCapacity], t[kCapacity], r[kCapacity];
+  double u1[kCapacity], u2[kCapacity], v1[kCapacity], v2[kCapacity];
   for (int i = 0; i < degree; ++i) {
     x[i] = z[i].real();
     y[i] = z[i].imag();
@@ -222,8 +223,9 @@ namespace {
 template <int Fixed>
 bool aberth(const double* p, int runtime_degree, Complex* z) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
+  constexpr int kCapacity = Fixed > 0 ? Fixed : kMaxRootDegree;
   aberth_start(p, degree, z);
-  double dp[kMaxRootDegree];  // p'
+  double dp[kCapacity];  // p'
   for (int k = 1; k <= degree; ++k) dp[k - 1] = k * p[k];
   // Aberth's correction z_i -= w_i, w_i = p(z_i) / (p'(z_i) - p(z_i) sum_(j != i) 1/(z_i - z_j)),
   // for all roots at once from the same iterate (Jacobi): the evaluations and divisions of a
@@ -231,13 +233,13 @@ bool aberth(const double* p, int runtime_degree, Complex* z) {
   // pair. Convergence is cubic: once every correction is below 1e-7 |z_i| the roots are at
   // round-off after the final Newton step.
   constexpr double kTolerance2 = 1e-14;
-  bool active[kMaxRootDegree];
+  bool active[kCapacity];
   for (int i = 0; i < degree; ++i) active[i] = true;
   bool converged = false;
   for (int sweep = 0; sweep < 60 && !converged; ++sweep) {
-    Complex value[kMaxRootDegree], slope[kMaxRootDegree];
+    Complex value[kCapacity], slope[kCapacity];
     values_and_slopes<Fixed>(p, dp, degree, z, value, slope);
-    double sum_re[kMaxRootDegree], sum_im[kMaxRootDegree];  // sum 1/(z_i - z_j)
+    double sum_re[kCapacity], sum_im[kCapacity];  // sum 1/(z_i - z_j)
     for (int i = 0; i < degree; ++i) sum_re[i] = sum_im[i] = 0.0;
     for (int i = 0; i < degree; ++i) {
       for (int j = i + 1; j < degree; ++j) {
@@ -269,7 +271,7 @@ bool aberth(const double* p, int runtime_degree, Complex* z) {
   }
   if (!converged) return false;
   // One Newton step on every root.
-  Complex value[kMaxRootDegree], slope[kMaxRootDegree];
+  Complex value[kCapacity], slope[kCapacity];
   values_and_slopes<Fixed>(p, dp, degree, z, value, slope);
   for (int i = 0; i < degree; ++i) {
     if (slope[i] != 0.0) {
@@ -342,7 +344,10 @@ double root_in_bracket(const double* p, int runtime_degree, double a, double b, 
                        double tolerance) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
-  double x = split(a, b), last_step = b - a;
+  // Newton converges quadratically: once its steps contract and one is below
+  // 0.1 sqrt(tolerance) relative, the point after it is within ~0.01 tolerance.
+  const double quadratic_step = 0.1 * std::sqrt(tolerance);
+  double x = split(a, b), last_step = b - a, last_newton_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
     double value = p[degree], slope = 0.0;
     for (int k = degree - 1; k >= 0; --k) {
@@ -363,9 +368,14 @@ double root_in_bracket(const double* p, int runtime_degree, double a, double b, 
       b = x;
     }
     double next = slope != 0.0 ? x - value / slope : a;
-    if (!(next > a && next < b)) next = split(a, b);
+    const bool newton = next > a && next < b;
+    if (!newton) next = split(a, b);
     last_step = std::abs(next - x);
     if (last_step <= tolerance * next || b - a <= tolerance * b) return next;
+    if (newton) {
+      if (last_step <= quadratic_step * next && last_step <= 0.25 * last_newton_step) return next;
+      last_newton_step = last_step;
+    }
     x = next;
   }
   return x;
