@@ -54,6 +54,9 @@ target_compile_definitions(morphfq PRIVATE MORPHFQ_VERSION="${PROJECT_VERSION}")
 # Complex products and quotients without the C99 inf/NaN recovery calls (__muldc3): the mode
 # analysis checks its results for finiteness itself.
 target_compile_options(morphfq PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
+# sqrt and the other math builtins inline, without setting errno (the library never reads
+# errno after a math function; results are unchanged).
+target_compile_options(morphfq PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_target_properties(morphfq PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB MORPHFQ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp)

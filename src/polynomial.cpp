@@ -59,7 +59,11 @@ double rough_log2(double x) {
 // The inverse of rough_log2: 2^floor(y) (1 + y - floor(y)), for |y| < 1000.
 double rough_exp2(double y) {
   const double whole = std::floor(y);
-  return std::ldexp(1.0 + (y - whole), int(whole));
+  const int biased = int(whole) + 1023;
+  const double power = biased >= 1 && biased <= 2046
+                           ? std::bit_cast<double>(std::uint64_t(biased) << 52)
+                           : std::ldexp(1.0, int(whole));
+  return (1.0 + (y - whole)) * power;
 }
 
 
@@ -339,6 +343,10 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // (p(a) = fa): Newton's method safeguarded by splitting. Stops when the step is below
 // `tolerance` relative, or when |p(x)| is within Horner's round-off bound
 // 2 d eps sum_k |p_k| x^k, where the sign of p(x) means nothing and further steps only wander.
+// With p = P+ - P- (the terms with positive and with negative coefficients), far from the root
+// (P+ / P- outside [1/4, 4]) p behaves like a power of x and Newton's step on p crawls by a
+// factor (1 - 1/degree); there the step is Newton's on log2(P+ / P-) in log2 x, nearly linear
+// because each of log P+, log P- is dominated by one or two terms.
 template <int Fixed>
 double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
                        double tolerance) {
@@ -347,18 +355,26 @@ double root_in_bracket(const double* p, int runtime_degree, double a, double b, 
   // Newton converges quadratically: once its steps contract and one is below
   // 0.1 sqrt(tolerance) relative, the point after it is within ~0.01 tolerance.
   const double quadratic_step = 0.1 * std::sqrt(tolerance);
+  constexpr int kCapacity = Fixed > 0 ? Fixed + 1 : kMaxRootDegree + 1;
+  double positive[kCapacity], negative[kCapacity];
+  for (int k = 0; k <= degree; ++k) {
+    positive[k] = p[k] > 0.0 ? p[k] : 0.0;
+    negative[k] = p[k] < 0.0 ? -p[k] : 0.0;
+  }
   double x = split(a, b), last_step = b - a, last_newton_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
-    double value = p[degree], slope = 0.0;
+    // P+, P- and their slopes by Horner's rule; p = P+ - P-.
+    double plus = positive[degree], minus = negative[degree], plus_slope = 0.0, minus_slope = 0.0;
     for (int k = degree - 1; k >= 0; --k) {
-      slope = slope * x + value;
-      value = value * x + p[k];
+      plus_slope = plus_slope * x + plus;
+      minus_slope = minus_slope * x + minus;
+      plus = plus * x + positive[k];
+      minus = minus * x + negative[k];
     }
-    // The round-off bound only matters once the steps are small.
+    const double value = plus - minus, slope = plus_slope - minus_slope;
+    // The round-off bound (P+ + P- = sum |p_k| x^k) only matters once the steps are small.
     if (last_step <= 1e-6 * x) {
-      double size = std::abs(p[degree]);
-      for (int k = degree - 1; k >= 0; --k) size = size * x + std::abs(p[k]);
-      if (std::abs(value) <= round_off * size) return x;
+      if (std::abs(value) <= round_off * (plus + minus)) return x;
     } else if (value == 0.0) {
       return x;
     }
@@ -367,7 +383,17 @@ double root_in_bracket(const double* p, int runtime_degree, double a, double b, 
     } else {
       b = x;
     }
-    double next = slope != 0.0 ? x - value / slope : a;
+    double next;
+    if (plus > 4.0 * minus || minus > 4.0 * plus) {
+      // f = log2(P+ / P-), df / d(log2 x) = x (P+'/P+ - P-'/P-): x <- x 2^(-f / f'), rough
+      // logarithms being enough this far out (the bracket keeps every step safe).
+      const double f = rough_log2(plus) - rough_log2(minus);
+      const double df = x * (plus_slope / plus - minus_slope / minus);
+      const double step = -f / df;  // in log2 x; not finite when a part underflows
+      next = std::abs(step) < 1000.0 ? x * rough_exp2(step) : a;
+    } else {
+      next = slope != 0.0 ? x - value / slope : a;
+    }
     const bool newton = next > a && next < b;
     if (!newton) next = split(a, b);
     last_step = std::abs(next - x);
@@ -469,11 +495,10 @@ int positive_real_roots(const double* coefficients, int degree, double* roots) {
     p[k] = coefficients[k + low];
     reversed[degree - k] = p[k];
   }
-  // Every root lies in [1 / bound(reversed p), bound(p)]: the roots of x^d p(1/x) are the
-  // reciprocals.
-  const double upper = root_magnitude_bound(p, degree);
-  const double lower = 1.0 / root_magnitude_bound(reversed, degree);
-  const double lo = 0.5 * lower, hi = 2.0 * upper;
+  // Every root lies strictly inside (1 / bound(reversed p), bound(p)): the roots of
+  // x^d p(1/x) are the reciprocals, and the bounds are strict.
+  const double hi = root_magnitude_bound(p, degree);
+  const double lo = 1.0 / root_magnitude_bound(reversed, degree);
   // The margin polynomials' degrees (up to 7) unrolled; the rest general.
   switch (degree) {
     case 1: return real_roots_between<1>(p, degree, lo, hi, kRootTolerance, roots);
