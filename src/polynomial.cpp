@@ -349,7 +349,7 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // because each of log P+, log P- is dominated by one or two terms.
 template <int Fixed>
 double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
-                       double tolerance) {
+                       double tolerance, double anchor = 0.0, double f_anchor = 0.0) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
   // Newton converges quadratically: once its steps contract and one is below
@@ -384,7 +384,18 @@ double root_in_bracket(const double* p, int runtime_degree, double a, double b, 
       b = x;
     }
     double next;
-    if (plus > 4.0 * minus || minus > 4.0 * plus) {
+    if (f_anchor != 0.0 && std::abs(value) >= 0.1 * std::abs(f_anchor)) {
+      // Anchored at a critical point c (p'(c) = 0): p ~ p(c) - C (x - c)^k with the power
+      // k = p'(x) (x - c) / (p(x) - p(c)) from the slope here; the model's root is
+      // c + (x - c) (p(c) / (p(c) - p(x)))^(1/k).
+      const double rise = value - f_anchor;
+      const double power = slope * (x - anchor) / rise;
+      const double ratio = f_anchor / (f_anchor - value);
+      const double exponent = rough_log2(ratio) / power;
+      next = power > 0.5 && ratio > 0.0 && std::abs(exponent) < 1000.0
+                 ? anchor + (x - anchor) * rough_exp2(exponent)
+                 : a;
+    } else if (plus > 4.0 * minus || minus > 4.0 * plus) {
       // f = log2(P+ / P-), df / d(log2 x) = x (P+'/P+ - P-'/P-): x <- x 2^(-f / f'), rough
       // logarithms being enough this far out (the bracket keeps every step safe).
       const double f = rough_log2(plus) - rough_log2(minus);
@@ -448,7 +459,14 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
     if (fb == 0.0 && i < critical_count) {
       roots[count++] = ends[i + 1];
     } else if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
-      roots[count++] = root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance);
+      // Anchor the far steps at a critical end (p' = 0) when there is one.
+      const bool left_critical = i > 0, right_critical = i < critical_count;
+      roots[count++] =
+          left_critical    ? root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
+                                                    ends[i], fa)
+          : right_critical ? root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
+                                                    ends[i + 1], fb)
+                           : root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance);
     }
   }
   return count;
