@@ -234,8 +234,8 @@ bool aberth(const double* p, int runtime_degree, Complex* z) {
   // Aberth's correction z_i -= w_i, w_i = p(z_i) / (p'(z_i) - p(z_i) sum_(j != i) 1/(z_i - z_j)),
   // for all roots at once from the same iterate (Jacobi): the evaluations and divisions of a
   // sweep are independent and overlap, and 1/(z_i - z_j) = -1/(z_j - z_i) is formed once per
-  // pair. Convergence is cubic: once every correction is below 1e-7 |z_i| the roots are at
-  // round-off after the final Newton step.
+  // pair. Convergence is cubic: a root whose correction is below 1e-7 |z_i| is left with an
+  // error of order (1e-7)^3 |z_i|, at round-off, and is frozen (no polishing step needed).
   constexpr double kTolerance2 = 1e-14;
   bool active[kCapacity];
   for (int i = 0; i < degree; ++i) active[i] = true;
@@ -274,15 +274,6 @@ bool aberth(const double* p, int runtime_degree, Complex* z) {
     }
   }
   if (!converged) return false;
-  // One Newton step on every root.
-  Complex value[kCapacity], slope[kCapacity];
-  values_and_slopes<Fixed>(p, dp, degree, z, value, slope);
-  for (int i = 0; i < degree; ++i) {
-    if (slope[i] != 0.0) {
-      const Complex step = value[i] / slope[i];
-      if (std::isfinite(step.real()) && std::isfinite(step.imag())) z[i] -= step;
-    }
-  }
   // A real polynomial: near-real roots real, the others exact conjugate pairs.
   return make_conjugate_pairs(z, degree, 1e-6);
 }
@@ -477,7 +468,11 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
 // with each term rounded up to a power of two from its binary exponent (no pow):
 // r < 2^(e+1) gives r^(1/m) < 2^ceil((e+1)/m). An overflowing ratio (exponent 1024) still
 // gives a bound; so does a subnormal one (exponent -1023 over-estimates it).
-double root_magnitude_bound(const double* p, int degree) {
+// Fixed > 0 is the degree known at compile time: the loop unrolls and the divisions by
+// m = degree - k become multiplications.
+template <int Fixed>
+double root_magnitude_bound(const double* p, int runtime_degree) {
+  const int degree = Fixed > 0 ? Fixed : runtime_degree;
   int exponent = std::numeric_limits<int>::min();
   const double scale = 1.0 / std::abs(p[degree]);
   for (int k = 0; k < degree; ++k) {
@@ -493,6 +488,16 @@ double root_magnitude_bound(const double* p, int degree) {
   const int biased = exponent + 1 + 1023;
   if (biased < 1 || biased > 2046) return std::ldexp(2.0, exponent);
   return std::bit_cast<double>(std::uint64_t(biased) << 52);
+}
+
+// The positive roots of p (degree >= 1, p_0 != 0, p_degree != 0; `reversed` its coefficients
+// in reverse order). Every root lies strictly inside (1 / bound(reversed p), bound(p)): the
+// roots of x^d p(1/x) are the reciprocals, and the bounds are strict.
+template <int Fixed>
+int positive_roots_of(const double* p, const double* reversed, int degree, double* roots) {
+  const double hi = root_magnitude_bound<Fixed>(p, degree);
+  const double lo = 1.0 / root_magnitude_bound<Fixed>(reversed, degree);
+  return real_roots_between<Fixed>(p, degree, lo, hi, kRootTolerance, roots);
 }
 
 }  // namespace
@@ -513,20 +518,16 @@ int positive_real_roots(const double* coefficients, int degree, double* roots) {
     p[k] = coefficients[k + low];
     reversed[degree - k] = p[k];
   }
-  // Every root lies strictly inside (1 / bound(reversed p), bound(p)): the roots of
-  // x^d p(1/x) are the reciprocals, and the bounds are strict.
-  const double hi = root_magnitude_bound(p, degree);
-  const double lo = 1.0 / root_magnitude_bound(reversed, degree);
   // The margin polynomials' degrees (up to 7) unrolled; the rest general.
   switch (degree) {
-    case 1: return real_roots_between<1>(p, degree, lo, hi, kRootTolerance, roots);
-    case 2: return real_roots_between<2>(p, degree, lo, hi, kRootTolerance, roots);
-    case 3: return real_roots_between<3>(p, degree, lo, hi, kRootTolerance, roots);
-    case 4: return real_roots_between<4>(p, degree, lo, hi, kRootTolerance, roots);
-    case 5: return real_roots_between<5>(p, degree, lo, hi, kRootTolerance, roots);
-    case 6: return real_roots_between<6>(p, degree, lo, hi, kRootTolerance, roots);
-    case 7: return real_roots_between<7>(p, degree, lo, hi, kRootTolerance, roots);
-    default: return real_roots_between<0>(p, degree, lo, hi, kRootTolerance, roots);
+    case 1: return positive_roots_of<1>(p, reversed, degree, roots);
+    case 2: return positive_roots_of<2>(p, reversed, degree, roots);
+    case 3: return positive_roots_of<3>(p, reversed, degree, roots);
+    case 4: return positive_roots_of<4>(p, reversed, degree, roots);
+    case 5: return positive_roots_of<5>(p, reversed, degree, roots);
+    case 6: return positive_roots_of<6>(p, reversed, degree, roots);
+    case 7: return positive_roots_of<7>(p, reversed, degree, roots);
+    default: return positive_roots_of<0>(p, reversed, degree, roots);
   }
 }
 

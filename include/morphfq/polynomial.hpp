@@ -20,7 +20,8 @@ inline constexpr int kMaxRootDegree = 16;
 
 /// The roots of the real polynomial sum_k p[k] s^k (ascending, p[degree] != 0, 1 <= degree
 /// <= kMaxRootDegree) by the Aberth-Ehrlich simultaneous iteration, started on circles
-/// whose radii come from the Newton polygon of |p[k]|, then polished by one Newton step.
+/// whose radii come from the Newton polygon of |p[k]|; each root is frozen once its correction
+/// is below 1e-7 of its magnitude, which (the convergence being cubic) leaves it at round-off.
 /// Real roots come out exactly real and complex roots in exact conjugate pairs. Writes
 /// `degree` roots and returns true; returns false (roots unspecified) when the iteration
 /// does not converge in 60 sweeps, for example at a multiple root.
