@@ -66,7 +66,6 @@ double rough_exp2(double y) {
   return (1.0 + (y - whole)) * power;
 }
 
-
 Complex quartic_value(const Complex& s, double a3, double a2, double a1, double a0) {
   return (((s + a3) * s + a2) * s + a1) * s + a0;
 }
@@ -221,9 +220,9 @@ void values_and_slopes(const double* p, const double* dp, int runtime_degree, co
 
 namespace {
 
-// Aberth's iteration on p (degree >= 1, finite) from its starts in z, one Newton step on every
-// root, and the conjugate clean-up. Fixed > 0 is the degree known at compile time (loops
-// unrolled); 0 takes runtime_degree.
+// Aberth's iteration on p (degree >= 1, finite) from the Newton-polygon starts, and the
+// conjugate clean-up. Fixed > 0 is the degree known at compile time (loops unrolled); 0 takes
+// runtime_degree.
 template <int Fixed>
 bool aberth(const double* p, int runtime_degree, Complex* z) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
@@ -337,7 +336,9 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // With p = P+ - P- (the terms with positive and with negative coefficients), far from the root
 // (P+ / P- outside [1/4, 4]) p behaves like a power of x and Newton's step on p crawls by a
 // factor (1 - 1/degree); there the step is Newton's on log2(P+ / P-) in log2 x, nearly linear
-// because each of log P+, log P- is dominated by one or two terms.
+// because each of log P+, log P- is dominated by one or two terms. With an anchor c (an end
+// of the bracket where p'(c) = 0, f_anchor = p(c) != 0), the far steps come instead from the
+// power law p ~ p(c) - C (x - c)^k that p follows away from a critical point.
 template <int Fixed>
 double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
                        double tolerance, double anchor = 0.0, double f_anchor = 0.0) {
