@@ -47,23 +47,26 @@ int binary_exponent(double x) {
   return int((std::bit_cast<std::uint64_t>(x) >> 52) & 0x7ff) - 1023;
 }
 
+// 2^n, built from its bits when it is a normal number (ldexp otherwise).
+double power_of_two(int n) {
+  const int biased = n + 1023;
+  if (biased < 1 || biased > 2046) return std::ldexp(1.0, n);
+  return std::bit_cast<double>(std::uint64_t(biased) << 52);
+}
+
 // log2 x for a finite x > 0, to within 0.09: the exponent plus the mantissa's linear part,
 // floor(log2 x) + (x / 2^floor(log2 x) - 1). Enough for starting radii.
 double rough_log2(double x) {
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
   const double mantissa =
       std::bit_cast<double>((bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL);  // in [1, 2)
-  return double(int((bits >> 52) & 0x7ff) - 1023) + (mantissa - 1.0);
+  return double(binary_exponent(x)) + (mantissa - 1.0);
 }
 
 // The inverse of rough_log2: 2^floor(y) (1 + y - floor(y)), for |y| < 1000.
 double rough_exp2(double y) {
   const double whole = std::floor(y);
-  const int biased = int(whole) + 1023;
-  const double power = biased >= 1 && biased <= 2046
-                           ? std::bit_cast<double>(std::uint64_t(biased) << 52)
-                           : std::ldexp(1.0, int(whole));
-  return (1.0 + (y - whole)) * power;
+  return (1.0 + (y - whole)) * power_of_two(int(whole));
 }
 
 Complex quartic_value(const Complex& s, double a3, double a2, double a1, double a0) {
@@ -341,7 +344,7 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // power law p ~ p(c) - C (x - c)^k that p follows away from a critical point.
 template <int Fixed>
 double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
-                       double tolerance, double anchor = 0.0, double f_anchor = 0.0) {
+                       double tolerance, double anchor, double f_anchor) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
   // Newton converges quadratically: once its steps contract and one is below
@@ -451,14 +454,13 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
     if (fb == 0.0 && i < critical_count) {
       roots[count++] = ends[i + 1];
     } else if (fa != 0.0 && fb != 0.0 && (fa < 0.0) != (fb < 0.0)) {
-      // Anchor the far steps at a critical end (p' = 0) when there is one.
+      // Anchor the far steps at a critical end (p' = 0) when there is one; f_anchor = 0 means
+      // none (both ends are the bounds).
       const bool left_critical = i > 0, right_critical = i < critical_count;
-      roots[count++] =
-          left_critical    ? root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
-                                                    ends[i], fa)
-          : right_critical ? root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
-                                                    ends[i + 1], fb)
-                           : root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance);
+      const double anchor = left_critical ? ends[i] : ends[i + 1];
+      const double f_anchor = left_critical ? fa : right_critical ? fb : 0.0;
+      roots[count++] = root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
+                                              anchor, f_anchor);
     }
   }
   return count;
@@ -485,10 +487,7 @@ double root_magnitude_bound(const double* p, int runtime_degree) {
     exponent = std::max(exponent, up);
   }
   if (exponent == std::numeric_limits<int>::min()) return 0.0;
-  // 2^(exponent + 1), built from its bits when it is a normal number.
-  const int biased = exponent + 1 + 1023;
-  if (biased < 1 || biased > 2046) return std::ldexp(2.0, exponent);
-  return std::bit_cast<double>(std::uint64_t(biased) << 52);
+  return power_of_two(exponent + 1);
 }
 
 // The positive roots of p (degree >= 1, p_0 != 0, p_degree != 0; `reversed` its coefficients
