@@ -285,43 +285,30 @@ void add_scaled(Polynomial& to, const Polynomial& p, double f) {
   for (int k = 0; k <= kMaxDegree; ++k) to[k] += f * p[k];
 }
 
-// |p_j(s)| for `count` real polynomials of degree <= `degree` stored coefficient-major
-// (coefficients[k][j]: s^k in p_j), side by side. For s = x + iy the remainder of p on
-// division by s^2 - 2x s + |s|^2 (zero at s) gives u_k = p_k + 2x u_(k+1) - |s|^2 u_(k+2) and
-// p(s) = u_0 - x u_1 + i y u_1.
-constexpr int kMaxResolventPolynomials = 2 * kMaxStates;
-void magnitudes_at(const double (*coefficients)[kMaxResolventPolynomials], int degree, int count,
-                   std::complex<double> s, double* magnitude_out) {
-  const double x = s.real(), y = s.imag(), t = 2.0 * x, r = x * x + y * y;
-  double u1[kMaxResolventPolynomials], u2[kMaxResolventPolynomials];
-  for (int j = 0; j < count; ++j) {
-    u1[j] = coefficients[degree][j];
-    u2[j] = 0.0;
-  }
-  for (int k = degree - 1; k >= 1; --k) {
-    for (int j = 0; j < count; ++j) {
-      const double u = coefficients[k][j] + t * u1[j] - r * u2[j];
-      u2[j] = u1[j];
-      u1[j] = u;
-    }
-  }
-  for (int j = 0; j < count; ++j) {
-    const double re = (degree >= 1 ? coefficients[0][j] + t * u1[j] - r * u2[j] : u1[j]) -
-                      (degree >= 1 ? x * u1[j] : 0.0);
-    const double im = degree >= 1 ? y * u1[j] : 0.0;
-    magnitude_out[j] = std::sqrt(re * re + im * im);
-  }
-}
-
-struct LoopPolynomials {
-  int n = 0;                                  // closed-loop states
-  Polynomial D{}, N{};                        // L = N / D at the actuator input
-  std::array<Polynomial, kMaxStates> right{}, left{};
+// The plant block's Faddeev-LeVerrier pieces, from which every loop polynomial and the
+// resolvent at a closed-loop pole follow: Delta_P (degree NP), and the columns adj_P b_P, the
+// rows K_P adj_P and e_theta^T adj_P (degree NP - 1), stored coefficient-major so that they
+// are evaluated side by side: piece[k][j] is the s^k coefficient of polynomial j, with
+//   j = 0..NP-1: (adj_P b_P)_j,  NP..2NP-1: (K_P adj_P)_j,  2NP..3NP-1: adj_P(theta, j),
+//   3NP: Delta_P.
+// Plant state j is closed-loop state j for j < 4 (V, alpha, q, theta); j = 4 is the
+// auto-throttle integrator.
+template <int NP>
+struct LoopFactors {
+  static constexpr int kColumn = 0, kRowK = NP, kRowTheta = 2 * NP, kDelta = 3 * NP;
+  static constexpr int kPieces = 3 * NP + 1;
+  double piece[NP + 1][kPieces];
+  double K_P[NP];
+  bool actuator = false, integrator = false;
+  double g = 1.0;  // actuator gain 1/tau (1 without actuator)
+  double K_int = 0.0, K_act = 0.0;
+  int n = 0;       // closed-loop states
 };
 
 template <int NP>
-LoopPolynomials loop_polynomials_of_plant(const Assembly& a, const std::array<int, 5>& plant) {
+LoopFactors<NP> loop_factors(const Assembly& a) {
   const ClosedLoopLayout& L = a.layout;
+  const std::array<int, 5> plant{kV, kAlpha, kQ, kTheta, L.int_speed_error};
   using Matrix = Eigen::Matrix<double, NP, NP>;
   Matrix A_P;
   Eigen::Matrix<double, NP, 1> b_P;
@@ -331,94 +318,129 @@ LoopPolynomials loop_polynomials_of_plant(const Assembly& a, const std::array<in
     b_P(i) = L.elevator >= 0 ? a.A_open(plant[i], L.elevator) : a.b(plant[i]);
     K_P(i) = a.K(plant[i]);
   }
-  const bool actuator = L.elevator >= 0, integrator = L.int_theta_error >= 0;
-  const double g = actuator ? a.b(L.elevator) : 1.0;  // 1/tau
-  const double K_int = integrator ? a.K(L.int_theta_error) : 0.0;
-  const double K_act = actuator ? a.K(L.elevator) : 0.0;
-
-  // Faddeev-LeVerrier on A_P: Delta_P, and the columns adj_P b_P, the rows K_P adj_P and
-  // e_theta^T adj_P as polynomials.
-  double delta_coefficients[NP + 1];
-  std::array<Polynomial, NP> column{}, row_K{}, row_theta{};
-  faddeev_leverrier<NP>(A_P, delta_coefficients, [&](int k, const Matrix& M) {
+  LoopFactors<NP> f;
+  f.n = L.states;
+  f.actuator = L.elevator >= 0;
+  f.integrator = L.int_theta_error >= 0;
+  f.g = f.actuator ? a.b(L.elevator) : 1.0;
+  f.K_int = f.integrator ? a.K(L.int_theta_error) : 0.0;
+  f.K_act = f.actuator ? a.K(L.elevator) : 0.0;
+  for (int j = 0; j < NP; ++j) f.K_P[j] = K_P(j);
+  double delta[NP + 1];
+  faddeev_leverrier<NP>(A_P, delta, [&](int k, const Matrix& M) {
     const int power = NP - k;
     const Eigen::Matrix<double, NP, 1> Mb = M * b_P;
     const Eigen::Matrix<double, 1, NP> KM = K_P * M;
     for (int j = 0; j < NP; ++j) {
-      column[j][power] = Mb(j);
-      row_K[j][power] = KM(j);
-      row_theta[j][power] = M(kTheta, j);
+      f.piece[power][f.kColumn + j] = Mb(j);
+      f.piece[power][f.kRowK + j] = KM(j);
+      f.piece[power][f.kRowTheta + j] = M(kTheta, j);
     }
   });
-  Polynomial delta{};
-  for (int k = 0; k <= NP; ++k) delta[k] = delta_coefficients[k];
-  Polynomial K_column{};  // K_P adj_P b_P
-  for (int j = 0; j < NP; ++j) add_scaled(K_column, column[j], K_P(j));
-
-  LoopPolynomials r;
-  r.n = L.states;
-  auto times_a = [&](const Polynomial& p) { return actuator ? times_linear(p, g) : p; };
-  auto times_i = [&](const Polynomial& p) { return integrator ? times_linear(p, 0.0) : p; };
-  r.D = times_i(times_a(delta));
-  for (int j = 0; j < NP; ++j) {
-    r.right[plant[j]] = scaled(times_i(column[j]), g);
-    Polynomial left = times_i(row_K[j]);
-    add_scaled(left, row_theta[j], -K_int);
-    r.left[plant[j]] = times_a(left);
-  }
-  if (actuator) {
-    r.right[L.elevator] = scaled(times_i(delta), g);
-    Polynomial left = scaled(times_i(delta), K_act);
-    add_scaled(left, times_i(K_column), 1.0);
-    add_scaled(left, column[kTheta], -K_int);
-    r.left[L.elevator] = left;
-  }
-  if (integrator) {
-    r.right[L.int_theta_error] = scaled(column[kTheta], -g);
-    r.left[L.int_theta_error] = scaled(times_a(delta), K_int);
-  }
-  for (int k = 0; k < r.n; ++k) add_scaled(r.N, r.right[k], -a.K(k));
-  return r;
+  for (int j = 0; j < 3 * NP; ++j) f.piece[NP][j] = 0.0;  // the adjugate's degree is NP - 1
+  for (int k = 0; k <= NP; ++k) f.piece[k][f.kDelta] = delta[k];
+  return f;
 }
 
-LoopPolynomials loop_polynomials_of(const Assembly& a) {
-  std::array<int, 5> plant{kV, kAlpha, kQ, kTheta, a.layout.int_speed_error};
-  return a.layout.int_speed_error >= 0 ? loop_polynomials_of_plant<5>(a, plant)
-                                        : loop_polynomials_of_plant<4>(a, plant);
+// L = N / D at the actuator input. With the integrator factor i and actuator factor a:
+//   D = i a Delta_P,  N = -K (R b D) = -g ( i (K_P adj_P b_P + K_act Delta_P) - K_int (adj_P b_P)_theta ).
+template <int NP>
+void loop_numerator_and_denominator(const LoopFactors<NP>& f, Polynomial& N, Polynomial& D) {
+  Polynomial delta{}, column_theta{}, x{};
+  for (int k = 0; k <= NP; ++k) {
+    delta[k] = f.piece[k][f.kDelta];
+    column_theta[k] = f.piece[k][f.kColumn + kTheta];
+    double K_column = 0.0;  // K_P adj_P b_P
+    for (int j = 0; j < NP; ++j) K_column += f.K_P[j] * f.piece[k][f.kColumn + j];
+    x[k] = K_column + f.K_act * delta[k];
+  }
+  D = delta;
+  if (f.actuator) D = times_linear(D, f.g);
+  if (f.integrator) {
+    D = times_linear(D, 0.0);
+    x = times_linear(x, 0.0);
+  }
+  add_scaled(x, column_theta, -f.K_int);
+  N = scaled(x, -f.g);
+}
+
+// The participation of the closed-loop states in the mode of pole s, up to a common factor:
+// p_k = |(K R D)_k (s)| |(R b D)_k (s)| (left and right eigenvectors). From the pieces
+// (the common gain g dropped):
+//   plant j:     |i a| |(adj_P b_P)_j| |i (K_P adj_P)_j - K_int adj_P(theta, j)|
+//   actuator:    |i Delta_P| |i (K_P adj_P b_P + K_act Delta_P) - K_int (adj_P b_P)_theta|
+//   integrator:  |K_int a Delta_P| |(adj_P b_P)_theta|
+// Returns the short-period (alpha, q) and phugoid (V, theta) shares; false when the
+// participation is degenerate.
+template <int NP>
+bool shares_at(const LoopFactors<NP>& f, std::complex<double> s, double& sp_share,
+               double& ph_share) {
+  using Complex = std::complex<double>;
+  constexpr int kPieces = LoopFactors<NP>::kPieces;
+  // Every piece at s = x + iy from the remainder on division by s^2 - 2x s + |s|^2:
+  // u_k = c_k + 2x u_(k+1) - |s|^2 u_(k+2), value u_0 - x u_1 + i y u_1.
+  const double x = s.real(), y = s.imag(), t = 2.0 * x, r = x * x + y * y;
+  double u1[kPieces], u2[kPieces];
+  for (int j = 0; j < kPieces; ++j) {
+    u1[j] = f.piece[NP][j];
+    u2[j] = 0.0;
+  }
+  for (int k = NP - 1; k >= 1; --k) {
+    for (int j = 0; j < kPieces; ++j) {
+      const double u = f.piece[k][j] + t * u1[j] - r * u2[j];
+      u2[j] = u1[j];
+      u1[j] = u;
+    }
+  }
+  Complex value[kPieces];
+  for (int j = 0; j < kPieces; ++j) {
+    const double u0 = f.piece[0][j] + t * u1[j] - r * u2[j];
+    value[j] = Complex(u0 - x * u1[j], y * u1[j]);
+  }
+  const Complex i_s = f.integrator ? s : Complex(1.0);
+  const Complex a_s = f.actuator ? s + f.g : Complex(1.0);
+  const Complex& delta = value[f.kDelta];
+  const Complex& column_theta = value[f.kColumn + kTheta];
+  const double plant_factor = magnitude(i_s * a_s);
+  double p[NP], total = 0.0;
+  Complex K_column = 0.0;
+  for (int j = 0; j < NP; ++j) {
+    const Complex& column = value[f.kColumn + j];
+    K_column += f.K_P[j] * column;
+    p[j] = plant_factor * magnitude(column) *
+           magnitude(i_s * value[f.kRowK + j] - f.K_int * value[f.kRowTheta + j]);
+    total += p[j];
+  }
+  if (f.actuator) {
+    total += magnitude(i_s * delta) *
+             magnitude(i_s * (K_column + f.K_act * delta) - f.K_int * column_theta);
+  }
+  if (f.integrator) {
+    total += std::abs(f.K_int) * magnitude(a_s * delta) * magnitude(column_theta);
+  }
+  if (!(total > 0.0) || !std::isfinite(total)) return false;
+  sp_share = (p[kAlpha] + p[kQ]) / total;
+  ph_share = (p[kV] + p[kTheta]) / total;
+  return true;
 }
 
 // The modes of the closed loop from its loop polynomials; false (nothing assigned) when the
 // roots do not converge, a root is (nearly) repeated or the participation is degenerate
 // (a closed-loop pole that is also an open-loop pole with no coupling), for the caller's
 // eigen-solver fallback.
-bool modes_from_loop(const LoopPolynomials& lp, ModeAnalysis& modes) {
-  const int n = lp.n;
+template <int NP>
+bool modes_from_loop(const LoopFactors<NP>& f, const Polynomial& N, const Polynomial& D,
+                     ModeAnalysis& modes) {
+  const int n = f.n;
   double c[kMaxDegree + 1] = {};  // det(sI - A_closed) = D + N
-  for (int k = 0; k <= n; ++k) c[k] = lp.D[k] + lp.N[k];
+  for (int k = 0; k <= n; ++k) c[k] = D[k] + N[k];
   std::complex<double> roots[kMaxDegree];
   if (!real_polynomial_roots(c, n, roots)) return false;
   if (!roots_are_distinct(roots, n)) return false;
   double sp_share[kMaxDegree] = {}, ph_share[kMaxDegree] = {};
-  // The left (columns 0..n-1) and right (n..2n-1) resolvent polynomials, coefficient-major.
-  double resolvent[kMaxDegree + 1][kMaxResolventPolynomials];
-  for (int k = 0; k <= n; ++k) {
-    for (int j = 0; j < n; ++j) {
-      resolvent[k][j] = lp.left[j][k];
-      resolvent[k][n + j] = lp.right[j][k];
-    }
-  }
   for (int i = 0; i < n; ++i) {
-    const std::complex<double> s = roots[i];
-    if (s.imag() < 0.0) continue;  // takes its conjugate partner's shares below
-    double size[kMaxResolventPolynomials], p[kMaxStates], total = 0.0;
-    magnitudes_at(resolvent, n, 2 * n, s, size);
-    for (int k = 0; k < n; ++k) {
-      p[k] = size[k] * size[n + k];
-      total += p[k];
-    }
-    if (!(total > 0.0) || !std::isfinite(total)) return false;
-    sp_share[i] = (p[kAlpha] + p[kQ]) / total;
-    ph_share[i] = (p[kV] + p[kTheta]) / total;
+    if (roots[i].imag() < 0.0) continue;  // takes its conjugate partner's shares below
+    if (!shares_at(f, roots[i], sp_share[i], ph_share[i])) return false;
   }
   if (!copy_shares_to_conjugates(roots, n, sp_share, ph_share)) return false;
   modes = modes_from_participation(roots, n, sp_share, ph_share, ModeMethod::loop_polynomial);
@@ -525,16 +547,26 @@ LoopMargins loop_margins(const LoopTransfer& loop) {
 
 namespace {
 
-// Modes, levels and margins of an assembled closed loop (A_closed = A_open + b K).
-ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
-                           const RequirementsSpec& requirements) {
+// Modes, levels and margins of an assembled closed loop (A_closed = A_open + b K), with NP
+// plant states.
+template <int NP>
+ClosedLoopAnalysis analyze_plant(const Assembly& a, const OpenLoopResult& open,
+                                 const RequirementsSpec& requirements) {
   ClosedLoopAnalysis r;
-  const LoopPolynomials loop = loop_polynomials_of(a);
-  if (!modes_from_loop(loop, r.modes)) r.modes = identify_modes(a.A_open + a.b * a.K);
+  const LoopFactors<NP> factors = loop_factors<NP>(a);
+  Polynomial N, D;
+  loop_numerator_and_denominator(factors, N, D);
+  if (!modes_from_loop(factors, N, D, r.modes)) r.modes = identify_modes(a.A_open + a.b * a.K);
   r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
                                         requirements.aircraft_class);
-  r.margins = margins_of_polynomials(coefficients_of(loop.N, loop.n), coefficients_of(loop.D, loop.n));
+  r.margins = margins_of_polynomials(coefficients_of(N, factors.n), coefficients_of(D, factors.n));
   return r;
+}
+
+ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
+                           const RequirementsSpec& requirements) {
+  return a.layout.int_speed_error >= 0 ? analyze_plant<5>(a, open, requirements)
+                                       : analyze_plant<4>(a, open, requirements);
 }
 
 }  // namespace
