@@ -11,31 +11,33 @@
 namespace morphfq {
 
 namespace {
-using Jet10 = ceres::Jet<double, 10>;  // derivative slots: xdot 0-3, x 4-7, u 8-9
+using Jet6 = ceres::Jet<double, 6>;  // derivative slots: x 0-3, u 4-5
 }
 
 AircraftLinearModel linearize_aircraft(const PlantParameters& plant, const OperatingPoint& point,
                                        const Trim& trim) {
-  const std::array<Jet10, 4> xdot{Jet10(0.0, 0), Jet10(0.0, 1), Jet10(0.0, 2), Jet10(0.0, 3)};
-  const std::array<Jet10, 4> x{Jet10(point.speed_m_s, 4), Jet10(trim.alpha_rad, 5),
-                               Jet10(0.0, 6), Jet10(trim.theta_rad, 7)};
-  const std::array<Jet10, 2> u{Jet10(trim.elevator_rad, 8), Jet10(trim.throttle, 9)};
-  const std::array<Jet10, 4> r =
-      longitudinal_residual(plant, point.density_kg_m3, xdot, x, u, Jet10(0.0));
+  // F is affine in xdot with E = dF/dxdot in closed form (state_derivative_matrix), so the
+  // Jets carry only the derivatives in x and u: A = -E^-1 dF/dx, B = -E^-1 dF/du.
+  const Jet6 zero(0.0);
+  const std::array<Jet6, 4> xdot{zero, zero, zero, zero};
+  const std::array<Jet6, 4> x{Jet6(point.speed_m_s, 0), Jet6(trim.alpha_rad, 1), Jet6(0.0, 2),
+                              Jet6(trim.theta_rad, 3)};
+  const std::array<Jet6, 2> u{Jet6(trim.elevator_rad, 4), Jet6(trim.throttle, 5)};
+  const std::array<Jet6, 4> r = longitudinal_residual(plant, point.density_kg_m3, xdot, x, u, zero);
+  const StateDerivativeMatrix E = state_derivative_matrix(plant, point.density_kg_m3, point.speed_m_s);
 
-  Eigen::Matrix4d E, Fx;
-  Eigen::Matrix<double, 4, 2> Fu;
-  for (int i = 0; i < 4; ++i) {
-    E.row(i) = r[i].v.segment<4>(0).transpose();
-    Fx.row(i) = r[i].v.segment<4>(4).transpose();
-    Fu.row(i) = r[i].v.segment<2>(8).transpose();
-  }
-  // E is the (well-conditioned, nearly diagonal) mass matrix of the state derivatives: the
-  // closed-form 4 x 4 inverse is exact enough and far cheaper than a general LU solve.
-  const Eigen::Matrix4d E_inverse = E.inverse();
   AircraftLinearModel model;
-  model.A.noalias() = -E_inverse * Fx;
-  model.B.noalias() = -E_inverse * Fu;
+  for (int j = 0; j < 6; ++j) {
+    const std::array<double, 4> column =
+        E.minus_inverse_times({r[0].v[j], r[1].v[j], r[2].v[j], r[3].v[j]});
+    for (int i = 0; i < 4; ++i) {
+      if (j < 4) {
+        model.A(i, j) = column[i];
+      } else {
+        model.B(i, j - 4) = column[i];
+      }
+    }
+  }
 
   // Outputs [V, alpha, q, theta, gamma, nz].
   model.C.topLeftCorner<4, 4>().setIdentity();

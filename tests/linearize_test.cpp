@@ -2,6 +2,8 @@
 // state derivative, which solves the implicit equations a second way.
 #include <gtest/gtest.h>
 
+#include <ceres/jet.h>
+
 #include "morphfq/linearize.hpp"
 #include "morphfq/longitudinal_equations.hpp"
 #include "morphfq/trim.hpp"
@@ -63,6 +65,42 @@ TEST(Linearize, JacobiansMatchCentralDifferences) {
       const double fd = (fp[i] - fm[i]) / (2 * h);
       EXPECT_NEAR(model.B(i, j), fd, 1e-6 * std::max(1.0, std::abs(fd))) << "B(" << i << "," << j << ")";
     }
+  }
+}
+
+TEST(Linearize, ClosedFormStateDerivativeMatrixIsTheResidualsJacobianInXdot) {
+  // E = dF/dxdot by forward-mode AD on the implicit residual at an arbitrary state, against
+  // the closed form that the linearisation and the explicit equations use.
+  using Jet4 = ceres::Jet<double, 4>;
+  const PlantParameters plant = coupled_plant();
+  const OperatingPoint point = climbing_point();
+  const double V = 1.3 * point.speed_m_s;
+  const std::array<Jet4, 4> xdot{Jet4(0.4, 0), Jet4(-0.02, 1), Jet4(0.1, 2), Jet4(0.03, 3)};
+  const std::array<Jet4, 4> x{Jet4(V), Jet4(0.07), Jet4(0.05), Jet4(0.12)};
+  const std::array<Jet4, 2> u{Jet4(-0.03), Jet4(0.6)};
+  const std::array<Jet4, 4> r =
+      longitudinal_residual(plant, point.density_kg_m3, xdot, x, u, Jet4(0.01));
+  const StateDerivativeMatrix E = state_derivative_matrix(plant, point.density_kg_m3, V);
+  const double closed_form[4][4] = {{E.e00, 0.0, 0.0, 0.0},
+                                    {0.0, E.e11, 0.0, 0.0},
+                                    {0.0, E.e21, E.e22, 0.0},
+                                    {0.0, 0.0, 0.0, 1.0}};
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      EXPECT_NEAR(r[i].v[j], closed_form[i][j], 1e-12 * std::max(1.0, std::abs(closed_form[i][j])))
+          << "E(" << i << "," << j << ")";
+    }
+  }
+  // Both couplings are switched on in this plant, so the test sees them.
+  EXPECT_GT(std::abs(E.e21), 1.0);
+  EXPECT_GT(std::abs(E.e11 + plant.aircraft.mass_kg * V), 1.0);
+  // -E^-1 f solves E y = -f.
+  const std::array<double, 4> f{3.0, -2.0, 5.0, 0.5};
+  const std::array<double, 4> y = E.minus_inverse_times(f);
+  for (int i = 0; i < 4; ++i) {
+    double Ey = 0.0;
+    for (int j = 0; j < 4; ++j) Ey += closed_form[i][j] * y[j];
+    EXPECT_NEAR(Ey, -f[i], 1e-12 * std::abs(f[i]));
   }
 }
 

@@ -89,6 +89,28 @@ std::array<T, 4> longitudinal_residual(const PlantParameters& p, double density_
   return r;
 }
 
+/// E = dF/dxdot at speed V. F is affine in xdot and E has only five nonzero entries:
+///   E00 = m, E11 = -(m V + Q S CLad c/2V), E21 = -Q S c Cmad c/2V, E22 = Iy, E33 = 1
+/// (CLalpha_dot enters the lift, Cmalpha_dot the moment), so E^-1 needs no factorisation.
+struct StateDerivativeMatrix {
+  double e00 = 0.0, e11 = 0.0, e21 = 0.0, e22 = 0.0;  // e33 = 1
+
+  /// y = -E^-1 f for one column f of dF/d(x or u) (or F itself):
+  ///   y0 = -f0/E00, y1 = -f1/E11, y2 = -(f2 + E21 y1)/E22, y3 = -f3.
+  std::array<double, 4> minus_inverse_times(const std::array<double, 4>& f) const {
+    std::array<double, 4> y;
+    y[0] = -f[0] / e00;
+    y[1] = -f[1] / e11;
+    y[2] = -(f[2] + e21 * y[1]) / e22;
+    y[3] = -f[3];
+    return y;
+  }
+};
+
+/// E = dF/dxdot of longitudinal_residual at airspeed V.
+StateDerivativeMatrix state_derivative_matrix(const PlantParameters& p, double density_kg_m3,
+                                              double V);
+
 /// Solves the implicit equations for xdot at (x, u): F is affine in xdot, so
 /// xdot = -E^-1 F(0, x, u) with E = dF/dxdot (E couples Vdot, alphadot and qdot through
 /// CLalpha_dot and Cmalpha_dot). Used by the nonlinear simulation.
