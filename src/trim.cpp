@@ -1,5 +1,6 @@
 #include "morphfq/trim.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -86,6 +87,17 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
   double residual_norm = 0.0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     result.iterations = iteration + 1;
+    if (iteration > 0) {
+      // After a step, the residual alone (plain doubles) decides whether to stop; its
+      // Jacobian is formed only when another step is needed.
+      const std::array<double, 3> r = steady_residual(plant, point, alpha, elevator, throttle);
+      residual_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])});
+      if (!std::isfinite(residual_norm)) break;
+      if (residual_norm <= options.tolerance * weight) {
+        converged = true;
+        break;
+      }
+    }
     const Jet3 ja(alpha, 0), je(elevator, 1), jt(throttle, 2);
     const std::array<Jet3, 3> r = steady_residual(plant, point, ja, je, jt);
     Eigen::Matrix3d J;
