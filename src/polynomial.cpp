@@ -63,10 +63,12 @@ double rough_log2(double x) {
   return double(binary_exponent(x)) + (mantissa - 1.0);
 }
 
-// The inverse of rough_log2: 2^floor(y) (1 + y - floor(y)), for |y| < 1000.
+// The inverse of rough_log2: 2^floor(y) (1 + y - floor(y)), for |y| < 1000. floor by
+// truncation and a correction below zero (std::floor is a library call without SSE4.1).
 double rough_exp2(double y) {
-  const double whole = std::floor(y);
-  return (1.0 + (y - whole)) * power_of_two(int(whole));
+  int whole = int(y);
+  if (double(whole) > y) --whole;
+  return (1.0 + (y - double(whole))) * power_of_two(whole);
 }
 
 Complex quartic_value(const Complex& s, double a3, double a2, double a1, double a0) {
@@ -332,6 +334,20 @@ void values_at(const double* p, int runtime_degree, const double* x, int count, 
 // than a factor of 4 (the roots span decades of frequency), arithmetic after.
 double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 * (a + b); }
 
+// p = P+ - P-: the terms with positive and with negative coefficients, as two polynomials
+// with nonnegative coefficients.
+template <int Fixed>
+struct SignedParts {
+  static constexpr int kCapacity = Fixed > 0 ? Fixed + 1 : kMaxRootDegree + 1;
+  double positive[kCapacity], negative[kCapacity];
+  SignedParts(const double* p, int degree) {
+    for (int k = 0; k <= degree; ++k) {
+      positive[k] = p[k] > 0.0 ? p[k] : 0.0;
+      negative[k] = p[k] < 0.0 ? -p[k] : 0.0;
+    }
+  }
+};
+
 // The root of p in the bracket [a, b] (0 < a < b) on which p is monotone and changes sign
 // (p(a) = fa): Newton's method safeguarded by splitting. Stops when the step is below
 // `tolerance` relative, or when |p(x)| is within Horner's round-off bound
@@ -343,19 +359,15 @@ double split(double a, double b) { return b > 4.0 * a ? std::sqrt(a * b) : 0.5 *
 // of the bracket where p'(c) = 0, f_anchor = p(c) != 0), the far steps come instead from the
 // power law p ~ p(c) - C (x - c)^k that p follows away from a critical point.
 template <int Fixed>
-double root_in_bracket(const double* p, int runtime_degree, double a, double b, double fa,
-                       double tolerance, double anchor, double f_anchor) {
+double root_in_bracket(const SignedParts<Fixed>& parts, int runtime_degree, double a, double b,
+                       double fa, double tolerance, double anchor, double f_anchor) {
   const int degree = Fixed > 0 ? Fixed : runtime_degree;
   const double round_off = 4.0 * degree * std::numeric_limits<double>::epsilon();
   // Newton converges quadratically: once its steps contract and one is below
   // 0.1 sqrt(tolerance) relative, the point after it is within ~0.01 tolerance.
   const double quadratic_step = 0.1 * std::sqrt(tolerance);
-  constexpr int kCapacity = Fixed > 0 ? Fixed + 1 : kMaxRootDegree + 1;
-  double positive[kCapacity], negative[kCapacity];
-  for (int k = 0; k <= degree; ++k) {
-    positive[k] = p[k] > 0.0 ? p[k] : 0.0;
-    negative[k] = p[k] < 0.0 ? -p[k] : 0.0;
-  }
+  const double* positive = parts.positive;
+  const double* negative = parts.negative;
   double x = split(a, b), last_step = b - a, last_newton_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
     // P+, P- and their slopes by Horner's rule; p = P+ - P-.
@@ -449,6 +461,7 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
   double value[kMaxRootDegree + 1];
   values_at<Fixed>(p, degree, ends, critical_count + 2, value);
   int count = 0;
+  const SignedParts<Fixed> parts(p, degree);
   for (int i = 0; i <= critical_count; ++i) {
     const double fa = value[i], fb = value[i + 1];
     if (fb == 0.0 && i < critical_count) {
@@ -459,8 +472,8 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
       const bool left_critical = i > 0, right_critical = i < critical_count;
       const double anchor = left_critical ? ends[i] : ends[i + 1];
       const double f_anchor = left_critical ? fa : right_critical ? fb : 0.0;
-      roots[count++] = root_in_bracket<Fixed>(p, degree, ends[i], ends[i + 1], fa, tolerance,
-                                              anchor, f_anchor);
+      roots[count++] = root_in_bracket<Fixed>(parts, degree, ends[i], ends[i + 1], fa,
+                                              tolerance, anchor, f_anchor);
     }
   }
   return count;
