@@ -35,15 +35,18 @@ std::string format(const char* pattern, double a, double b, double c = 0.0, doub
   return buffer;
 }
 
-// The three steady equations F0..F2 in the unknowns z = (alpha, elevator, throttle).
+// The three steady equations F0..F2 in the unknowns z = (alpha, elevator, throttle), on the
+// operating point's flight path (theta = alpha + gamma, sin and cos of gamma given).
 template <typename T>
 std::array<T, 3> steady_residual(const PlantParameters& plant, const OperatingPoint& point,
-                                 const T& alpha, const T& elevator, const T& throttle) {
+                                 double sin_gamma, double cos_gamma, const T& alpha,
+                                 const T& elevator, const T& throttle) {
   const T zero(0.0);
   const std::array<T, 4> xdot{zero, zero, zero, zero};
   const std::array<T, 4> x{T(point.speed_m_s), alpha, zero, alpha + point.flight_path_rad};
   const std::array<T, 2> u{elevator, throttle};
-  const std::array<T, 4> r = longitudinal_residual(plant, point.density_kg_m3, xdot, x, u, zero);
+  const std::array<T, 4> r = longitudinal_residual_on_path(
+      plant, point.density_kg_m3, xdot, x, u, zero, T(sin_gamma), T(cos_gamma));
   return {r[0], r[1], r[2]};
 }
 
@@ -83,6 +86,7 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
   const double drag_guess = qs * (a.CD0 + a.CD_alpha * alpha + a.CD_alpha2 * alpha * alpha);
   double throttle = (drag_guess + weight * std::sin(point.flight_path_rad)) / thrust_unit;
 
+  const double sin_gamma = std::sin(point.flight_path_rad), cos_gamma = std::cos(point.flight_path_rad);
   bool converged = false;
   double residual_norm = 0.0;
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
@@ -90,7 +94,8 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
     if (iteration > 0) {
       // After a step, the residual alone (plain doubles) decides whether to stop; its
       // Jacobian is formed only when another step is needed.
-      const std::array<double, 3> r = steady_residual(plant, point, alpha, elevator, throttle);
+      const std::array<double, 3> r =
+          steady_residual(plant, point, sin_gamma, cos_gamma, alpha, elevator, throttle);
       residual_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])});
       if (!std::isfinite(residual_norm)) break;
       if (residual_norm <= options.tolerance * weight) {
@@ -99,7 +104,7 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       }
     }
     const Jet3 ja(alpha, 0), je(elevator, 1), jt(throttle, 2);
-    const std::array<Jet3, 3> r = steady_residual(plant, point, ja, je, jt);
+    const std::array<Jet3, 3> r = steady_residual(plant, point, sin_gamma, cos_gamma, ja, je, jt);
     Eigen::Matrix3d J;
     Eigen::Vector3d F;
     for (int i = 0; i < 3; ++i) {

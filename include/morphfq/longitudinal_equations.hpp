@@ -61,6 +61,34 @@ AeroForces<T> aero_forces(const PlantParameters& p, double density_kg_m3, const 
   return f;
 }
 
+/// F(xdot, x, u) with the flight-path angle gamma = theta - alpha given by its sine and
+/// cosine (trim holds gamma fixed and computes them once; theta is then not read).
+template <typename T>
+std::array<T, 4> longitudinal_residual_on_path(const PlantParameters& p, double density_kg_m3,
+                                               const std::array<T, 4>& xdot,
+                                               const std::array<T, 4>& x,
+                                               const std::array<T, 2>& u, const T& alpha_gust,
+                                               const T& sin_gamma, const T& cos_gamma) {
+  using std::cos;
+  using std::sin;
+  const T& V = x[kV];
+  const T& alpha = x[kAlpha];
+  const T& q = x[kQ];
+  const T& alpha_dot = xdot[kAlpha];
+  const double m = p.aircraft.mass_kg;
+  const double weight = m * kGravity_m_s2;
+  const double phi = p.propulsion.thrust_angle_rad;
+  const AeroForces<T> f = aero_forces(p, density_kg_m3, V, alpha, q, alpha_dot, u[kElevator],
+                                      u[kThrottle], alpha_gust);
+  std::array<T, 4> r;
+  r[0] = m * xdot[kV] - (f.thrust_N * cos(alpha + phi) - f.drag_N - weight * sin_gamma);
+  r[1] = m * V * (q - alpha_dot) - (f.thrust_N * sin(alpha + phi) + f.lift_N - weight * cos_gamma);
+  r[2] = p.aircraft.inertia_yy_kg_m2 * xdot[kQ] -
+         (f.moment_N_m + f.thrust_N * p.propulsion.thrust_offset_m);
+  r[3] = xdot[kTheta] - q;
+  return r;
+}
+
 /// F(xdot, x, u) for x = [V, alpha, q, theta], u = [elevator, throttle].
 template <typename T>
 std::array<T, 4> longitudinal_residual(const PlantParameters& p, double density_kg_m3,
@@ -69,24 +97,9 @@ std::array<T, 4> longitudinal_residual(const PlantParameters& p, double density_
                                        const T& alpha_gust) {
   using std::cos;
   using std::sin;
-  const T& V = x[kV];
-  const T& alpha = x[kAlpha];
-  const T& q = x[kQ];
-  const T& theta = x[kTheta];
-  const T& alpha_dot = xdot[kAlpha];
-  const double m = p.aircraft.mass_kg;
-  const double weight = m * kGravity_m_s2;
-  const double phi = p.propulsion.thrust_angle_rad;
-  const AeroForces<T> f = aero_forces(p, density_kg_m3, V, alpha, q, alpha_dot, u[kElevator],
-                                      u[kThrottle], alpha_gust);
-  const T gamma = theta - alpha;
-  std::array<T, 4> r;
-  r[0] = m * xdot[kV] - (f.thrust_N * cos(alpha + phi) - f.drag_N - weight * sin(gamma));
-  r[1] = m * V * (q - alpha_dot) - (f.thrust_N * sin(alpha + phi) + f.lift_N - weight * cos(gamma));
-  r[2] = p.aircraft.inertia_yy_kg_m2 * xdot[kQ] -
-         (f.moment_N_m + f.thrust_N * p.propulsion.thrust_offset_m);
-  r[3] = xdot[kTheta] - q;
-  return r;
+  const T gamma = x[kTheta] - x[kAlpha];
+  return longitudinal_residual_on_path(p, density_kg_m3, xdot, x, u, alpha_gust, sin(gamma),
+                                       cos(gamma));
 }
 
 /// E = dF/dxdot at speed V. F is affine in xdot and E has only five nonzero entries:
