@@ -429,6 +429,27 @@ double root_in_bracket(const SignedParts<Fixed>& parts, int runtime_degree, doub
 constexpr double kRootTolerance = 1e-13;
 constexpr double kCriticalPointTolerance = 1e-9;
 
+// The real roots of p_0 + p_1 x + p_2 x^2 (p_2 != 0) in (lo, hi), ascending, in closed form:
+// q = -(p_1 + sign(p_1) sqrt(p_1^2 - 4 p_2 p_0)) / 2 and the roots q / p_2, p_0 / q, without
+// cancellation. A double root (discriminant exactly zero) counts once, as in
+// real_roots_between. Returns -1, for the iterative path, when p_1^2 or 4 p_2 p_0 leaves the
+// normal range (overflow, or underflow that would lose the discriminant).
+int quadratic_roots_between(const double* p, double lo, double hi, double* roots) {
+  const double a = p[2], b = p[1], c = p[0];
+  const double bb = b * b, ac4 = 4.0 * a * c;
+  if (!std::isfinite(bb) || !std::isfinite(ac4)) return -1;
+  if ((b != 0.0 && !std::isnormal(bb)) || (c != 0.0 && !std::isnormal(ac4))) return -1;
+  const double discriminant = bb - ac4;
+  if (discriminant < 0.0) return 0;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(discriminant), b));
+  double first = q / a, second = q != 0.0 ? c / q : first;  // q = 0: b = c = 0, root 0
+  if (first > second) std::swap(first, second);
+  int count = 0;
+  if (first > lo && first < hi) roots[count++] = first;
+  if (discriminant > 0.0 && second > lo && second < hi) roots[count++] = second;
+  return count;
+}
+
 // The real roots of p (degree >= 1, p[degree] != 0) in (lo, hi), 0 < lo, ascending: the roots
 // of p' split (lo, hi) into intervals on which p is monotone, each holding at most one root.
 // A root where p touches zero without crossing is kept only when it is exactly zero.
@@ -446,11 +467,13 @@ int real_roots_between(const double* p, int runtime_degree, double lo, double hi
   double ends[kMaxRootDegree + 1];  // lo, the critical points in (lo, hi), hi
   int critical_count = 0;
   if (degree == 2) {
+    const int count = quadratic_roots_between(p, lo, hi, roots);
+    if (count >= 0) return count;
     // The vertex of the parabola.
     const double vertex = -p[1] / (2.0 * p[2]);
     if (vertex > lo && vertex < hi) ends[1 + critical_count++] = vertex;
   } else {
-    double derivative[kMaxRootDegree];
+    double derivative[kMaxRootDegree] = {};  // (zeroed: GCC 12 cannot see the general path fill it)
     for (int k = 1; k <= degree; ++k) derivative[k - 1] = k * p[k];
     critical_count =
         real_roots_between<(Fixed > 0 ? Fixed - 1 : 0)>(derivative, degree - 1, lo, hi,

@@ -167,6 +167,40 @@ TEST(Polynomial, PositiveRealRootsOverHundredsOfDecades) {
   EXPECT_NEAR(roots[1], 1e150, 1e-13 * 1e150);
 }
 
+// Quadratics take the closed form unless p_1^2 or 4 p_2 p_0 leaves the normal range; then the
+// iterative isolation. Both paths, by hand.
+TEST(Polynomial, PositiveRealRootsOfQuadraticsOnBothPaths) {
+  double roots[4];
+  // (x - 2)(x - 3): the closed form, exact.
+  const double simple[3] = {6.0, -5.0, 1.0};
+  ASSERT_EQ(positive_real_roots(simple, 2, roots), 2);
+  EXPECT_EQ(roots[0], 2.0);
+  EXPECT_EQ(roots[1], 3.0);
+  // (x + 1)(x - 4) scaled by -3: one positive root.
+  const double mixed[3] = {12.0, 9.0, -3.0};
+  ASSERT_EQ(positive_real_roots(mixed, 2, roots), 1);
+  EXPECT_NEAR(roots[0], 4.0, 1e-15 * 4.0);
+  // x^2 + x + 1: complex pair, none.
+  const double complex_pair[3] = {1.0, 1.0, 1.0};
+  EXPECT_EQ(positive_real_roots(complex_pair, 2, roots), 0);
+  // 1e60 (x - 1e-100)(x - 1e100): p_1^2 = 1e320 overflows, the iterative path.
+  const double overflow[3] = {1e60, -1e160, 1e60};
+  ASSERT_EQ(positive_real_roots(overflow, 2, roots), 2);
+  EXPECT_NEAR(roots[0], 1e-100, 1e-13 * 1e-100);
+  EXPECT_NEAR(roots[1], 1e100, 1e-13 * 1e100);
+  // 1e-60 (x - 1e-100)(x - 3e-100): p_1^2 = 1.6e-319 is subnormal, the iterative path.
+  const double underflow[3] = {3e-260, -4e-160, 1e-60};
+  ASSERT_EQ(positive_real_roots(underflow, 2, roots), 2);
+  EXPECT_NEAR(roots[0], 1e-100, 1e-13 * 1e-100);
+  EXPECT_NEAR(roots[1], 3e-100, 1e-13 * 3e-100);
+  // Close roots 1 and 1 + 1e-7: the discriminant keeps them apart.
+  const double close[3] = {1.0 + 1e-7, -(2.0 + 1e-7), 1.0};
+  ASSERT_EQ(positive_real_roots(close, 2, roots), 2);
+  EXPECT_NEAR(roots[0], 1.0, 1e-8);
+  EXPECT_NEAR(roots[1], 1.0 + 1e-7, 1e-8);
+  EXPECT_LT(roots[0], roots[1]);
+}
+
 // Against the companion matrix: random polynomials whose positive real roots are spread over
 // five decades and separated by at least a factor 1.5, mixed with negative roots and complex
 // pairs, degree 2 to 9, with wildly scaled coefficients.
