@@ -155,36 +155,36 @@ void loop_polynomials(const SmallMatrix& A, const SmallVector& b, const SmallRow
   }
 }
 
-std::complex<double> evaluate_polynomial(const Coefficients& p, std::complex<double> s) {
-  std::complex<double> value = 0.0;
-  for (Eigen::Index k = p.size() - 1; k >= 0; --k) value = value * s + p[k];
+// p(s) for ascending coefficients p_0..p_Degree.
+template <int Degree>
+std::complex<double> evaluate_polynomial(const double* p, std::complex<double> s) {
+  std::complex<double> value = p[Degree];
+  for (int k = Degree - 1; k >= 0; --k) value = value * s + p[k];
   return value;
 }
 
 // Coefficients in x = omega^2 of |N(j w)|^2 - |D(j w)|^2 (zero at gain crossovers) and of
-// Im(N(j w) conj(D(j w))) / omega up to a constant factor (zero at phase crossovers).
+// Im(N(j w) conj(D(j w))) / omega up to a constant factor (zero at phase crossovers), for
+// N, D of degree <= n = Degree (fixed: the loops unroll).
 // With P(s) P(-s) = sum_m (sum_k (-1)^(m-k) p_k p_(m-k)) s^m, even in s, and s^2 = -x:
 //   E_i = (-1)^i [ (N N~)_(2i) - (D D~)_(2i) ],
 //   H_i = (-1)^i sum_k (-1)^k n_k d_(2i+1-k)   (from N(s) D(-s) - N(-s) D(s), odd in s).
-void crossover_polynomials(const Coefficients& N, const Coefficients& D, Coefficients& E,
-                           Coefficients& H) {
-  const int n = static_cast<int>(D.size()) - 1;
-  E = Coefficients::Zero(n + 1);
-  H = Coefficients::Zero(n + 1);
-  double sign[kMaxPolynomial];  // (-1)^k
-  for (int k = 0; k <= n; ++k) sign[k] = k % 2 == 0 ? 1.0 : -1.0;
+template <int Degree>
+void crossover_polynomials(const double* N, const double* D, double* E, double* H) {
+  constexpr int n = Degree;
+  const auto sign = [](int k) { return k % 2 == 0 ? 1.0 : -1.0; };  // (-1)^k
   for (int i = 0; i <= n; ++i) {
     const int m = 2 * i;
     double nn = 0.0, dd = 0.0, nd = 0.0;
     for (int k = std::max(0, m - n); k <= std::min(m, n); ++k) {
-      nn += sign[m - k] * N[k] * N[m - k];
-      dd += sign[m - k] * D[k] * D[m - k];
+      nn += sign(m - k) * N[k] * N[m - k];
+      dd += sign(m - k) * D[k] * D[m - k];
     }
     for (int k = std::max(0, m + 1 - n); k <= std::min(m + 1, n); ++k) {
-      nd += sign[k] * N[k] * D[m + 1 - k];
+      nd += sign(k) * N[k] * D[m + 1 - k];
     }
-    E[i] = sign[i] * (nn - dd);
-    H[i] = sign[i] * nd;
+    E[i] = sign(i) * (nn - dd);
+    H[i] = sign(i) * nd;
   }
 }
 
@@ -196,34 +196,37 @@ double wrap_degrees(double angle) {
   return angle;
 }
 
-// The margins of L = N / D (see loop_margins).
-LoopMargins margins_of_polynomials(const Coefficients& N, const Coefficients& D) {
+// The margins of L = N / D (see loop_margins), N and D of degree <= Degree.
+template <int Degree>
+LoopMargins margins_of_polynomials(const double* N, const double* D) {
   LoopMargins margins;
-  Coefficients E, H;
-  if ((N.array() == 0.0).all()) return margins;  // no loop: nothing to cross
-  crossover_polynomials(N, D, E, H);
+  bool any_loop = false;
+  for (int k = 0; k <= Degree; ++k) any_loop = any_loop || N[k] != 0.0;
+  if (!any_loop) return margins;  // no loop: nothing to cross
+  double E[Degree + 1], H[Degree + 1];
+  crossover_polynomials<Degree>(N, D, E, H);
 
-  double roots[kMaxPolynomial];
-  const int gain_crossovers = positive_real_roots(E.data(), int(E.size()) - 1, roots);
+  double roots[Degree + 1];
+  const int gain_crossovers = positive_real_roots(E, Degree, roots);
   for (int i = 0; i < gain_crossovers; ++i) {
     const double omega = std::sqrt(roots[i]);
     const std::complex<double> s(0.0, omega);
-    const std::complex<double> d = evaluate_polynomial(D, s);
+    const std::complex<double> d = evaluate_polynomial<Degree>(D, s);
     if (d == 0.0) continue;
-    const std::complex<double> L = evaluate_polynomial(N, s) / d;
+    const std::complex<double> L = evaluate_polynomial<Degree>(N, s) / d;
     const double pm = wrap_degrees(180.0 + rad_to_deg(std::arg(L)));
     if (std::abs(pm) < std::abs(margins.phase_margin_deg)) {
       margins.phase_margin_deg = pm;
       margins.gain_crossover_rad_s = omega;
     }
   }
-  const int phase_crossovers = positive_real_roots(H.data(), int(H.size()) - 1, roots);
+  const int phase_crossovers = positive_real_roots(H, Degree, roots);
   for (int i = 0; i < phase_crossovers; ++i) {
     const double omega = std::sqrt(roots[i]);
     const std::complex<double> s(0.0, omega);
-    const std::complex<double> d = evaluate_polynomial(D, s);
+    const std::complex<double> d = evaluate_polynomial<Degree>(D, s);
     if (d == 0.0) continue;
-    const std::complex<double> L = evaluate_polynomial(N, s) / d;
+    const std::complex<double> L = evaluate_polynomial<Degree>(N, s) / d;
     if (!(L.real() < 0.0)) continue;  // arg L = 0, not -180 deg
     const double gm = -20.0 * std::log10(magnitude(L));
     if (std::abs(gm) < std::abs(margins.gain_margin_db)) {
@@ -234,11 +237,24 @@ LoopMargins margins_of_polynomials(const Coefficients& N, const Coefficients& D)
   return margins;
 }
 
+// The margins of L = N / D with ascending coefficients N[0..n], D[0..n], 1 <= n <= kMaxStates.
+LoopMargins margins_of_polynomials(const double* N, const double* D, int n) {
+  switch (n) {
+    case 1: return margins_of_polynomials<1>(N, D);
+    case 2: return margins_of_polynomials<2>(N, D);
+    case 3: return margins_of_polynomials<3>(N, D);
+    case 4: return margins_of_polynomials<4>(N, D);
+    case 5: return margins_of_polynomials<5>(N, D);
+    case 6: return margins_of_polynomials<6>(N, D);
+    default: return margins_of_polynomials<7>(N, D);
+  }
+}
+
 // The margins of L(s) = c (sI - A)^-1 b from its polynomials (see loop_margins).
 LoopMargins margins_of(const SmallMatrix& A, const SmallVector& b, const SmallRow& c) {
   Coefficients N, D;
   loop_polynomials(A, b, c, N, D);
-  return margins_of_polynomials(N, D);
+  return margins_of_polynomials(N.data(), D.data(), int(A.rows()));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -447,12 +463,6 @@ bool modes_from_loop(const LoopFactors<NP>& f, const Polynomial& N, const Polyno
   return true;
 }
 
-Coefficients coefficients_of(const Polynomial& p, int n) {
-  Coefficients c(n + 1);
-  for (int k = 0; k <= n; ++k) c[k] = p[k];
-  return c;
-}
-
 StateSpace system_of(const Assembly& a) {
   const ClosedLoopLayout& L = a.layout;
   const int n = L.states, m = L.inputs;
@@ -559,7 +569,7 @@ ClosedLoopAnalysis analyze_plant(const Assembly& a, const OpenLoopResult& open,
   if (!modes_from_loop(factors, N, D, r.modes)) r.modes = identify_modes(a.A_open + a.b * a.K);
   r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
                                         requirements.aircraft_class);
-  r.margins = margins_of_polynomials(coefficients_of(N, factors.n), coefficients_of(D, factors.n));
+  r.margins = margins_of_polynomials(N.data(), D.data(), factors.n);
   return r;
 }
 
