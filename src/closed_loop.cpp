@@ -103,8 +103,10 @@ Assembly assemble(const AircraftLinearModel& aircraft, const ControllerSpec& con
   const Eigen::Vector4d b_elevator = aircraft.B.col(kElevator);
   const Eigen::Vector4d b_throttle = aircraft.B.col(kThrottle);
   a.A_open.topLeftCorner(4, 4) = aircraft.A;
-  a.A_open.topRows(4) += b_throttle * a.T;
-  a.B_open.topRows(4) += b_throttle * a.T_ref;
+  if (controller.auto_throttle) {  // T = 0 otherwise
+    a.A_open.topRows(4) += b_throttle * a.T;
+    a.B_open.topRows(4) += b_throttle * a.T_ref;
+  }
   if (L.elevator >= 0) {
     const double tau = controller.actuator_time_constant_s;
     a.A_open.block(0, L.elevator, 4, 1) = b_elevator;
