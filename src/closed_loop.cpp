@@ -175,13 +175,16 @@ template <int Degree>
 void crossover_polynomials(const double* N, const double* D, double* E, double* H) {
   constexpr int n = Degree;
   const auto sign = [](int k) { return k % 2 == 0 ? 1.0 : -1.0; };  // (-1)^k
+#pragma GCC unroll 8
   for (int i = 0; i <= n; ++i) {
     const int m = 2 * i;
     double nn = 0.0, dd = 0.0, nd = 0.0;
+#pragma GCC unroll 8
     for (int k = std::max(0, m - n); k <= std::min(m, n); ++k) {
       nn += sign(m - k) * N[k] * N[m - k];
       dd += sign(m - k) * D[k] * D[m - k];
     }
+#pragma GCC unroll 8
     for (int k = std::max(0, m + 1 - n); k <= std::min(m + 1, n); ++k) {
       nd += sign(k) * N[k] * D[m + 1 - k];
     }
