@@ -175,21 +175,25 @@ template <int Degree>
 void crossover_polynomials(const double* N, const double* D, double* E, double* H) {
   constexpr int n = Degree;
   const auto sign = [](int k) { return k % 2 == 0 ? 1.0 : -1.0; };  // (-1)^k
+  // Every product p_k q_l lands in power k + l: even powers in (N N~), (D D~), odd ones in
+  // N(s) D(-s). Constant bounds, so the double loop unrolls completely.
+  double nn[n + 1] = {}, dd[n + 1] = {}, nd[n + 1] = {};
 #pragma GCC unroll 8
+  for (int k = 0; k <= n; ++k) {
+#pragma GCC unroll 8
+    for (int l = 0; l <= n; ++l) {
+      const int m = k + l;
+      if (m % 2 == 0) {
+        nn[m / 2] += sign(l) * N[k] * N[l];
+        dd[m / 2] += sign(l) * D[k] * D[l];
+      } else if (m / 2 <= n) {
+        nd[m / 2] += sign(k) * N[k] * D[l];
+      }
+    }
+  }
   for (int i = 0; i <= n; ++i) {
-    const int m = 2 * i;
-    double nn = 0.0, dd = 0.0, nd = 0.0;
-#pragma GCC unroll 8
-    for (int k = std::max(0, m - n); k <= std::min(m, n); ++k) {
-      nn += sign(m - k) * N[k] * N[m - k];
-      dd += sign(m - k) * D[k] * D[m - k];
-    }
-#pragma GCC unroll 8
-    for (int k = std::max(0, m + 1 - n); k <= std::min(m + 1, n); ++k) {
-      nd += sign(k) * N[k] * D[m + 1 - k];
-    }
-    E[i] = sign(i) * (nn - dd);
-    H[i] = sign(i) * nd;
+    E[i] = sign(i) * (nn[i] - dd[i]);
+    H[i] = sign(i) * nd[i];
   }
 }
 
