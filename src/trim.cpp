@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <ceres/jet.h>
@@ -97,7 +98,10 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       const std::array<double, 3> r =
           steady_residual(plant, point, sin_gamma, cos_gamma, alpha, elevator, throttle);
       residual_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])});
-      if (!std::isfinite(residual_norm)) break;
+      if (!std::isfinite(r[0]) || !std::isfinite(r[1]) || !std::isfinite(r[2])) {
+        residual_norm = std::numeric_limits<double>::infinity();  // not finite
+        break;
+      }
       if (residual_norm <= options.tolerance * weight) {
         converged = true;
         break;
@@ -112,7 +116,10 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       J.row(i) = r[i].v.transpose();
     }
     residual_norm = F.cwiseAbs().maxCoeff();
-    if (!std::isfinite(residual_norm)) break;
+    if (!F.allFinite()) {
+      residual_norm = std::numeric_limits<double>::infinity();  // not finite
+      break;
+    }
     if (residual_norm <= options.tolerance * weight) {
       converged = true;
       break;
