@@ -684,21 +684,20 @@ SimulationSetup make_simulation_setup(const OpenLoopResult& open, const Controll
   setup.controller = controller;
   setup.gains = gains;
 
-  // Gust column: xdot = -E^-1 F(0, x, u, alpha_gust), so d xdot / d alpha_gust = -E^-1 dF/dag.
-  using Jet5 = ceres::Jet<double, 5>;  // slots: xdot 0-3, alpha_gust 4
-  const std::array<Jet5, 4> xdot{Jet5(0.0, 0), Jet5(0.0, 1), Jet5(0.0, 2), Jet5(0.0, 3)};
-  const std::array<Jet5, 4> x{Jet5(setup.point.speed_m_s), Jet5(setup.trim.alpha_rad), Jet5(0.0),
-                              Jet5(setup.trim.theta_rad)};
-  const std::array<Jet5, 2> u{Jet5(setup.trim.elevator_rad), Jet5(setup.trim.throttle)};
-  const std::array<Jet5, 4> r =
-      longitudinal_residual(setup.plant, setup.point.density_kg_m3, xdot, x, u, Jet5(0.0, 4));
-  Eigen::Matrix4d E;
-  Eigen::Vector4d Fg;
-  for (int i = 0; i < 4; ++i) {
-    E.row(i) = r[i].v.segment<4>(0).transpose();
-    Fg[i] = r[i].v[4];
-  }
-  setup.gust_input = -E.partialPivLu().solve(Fg);
+  // Gust column: xdot = -E^-1 F(0, x, u, alpha_gust), so d xdot / d alpha_gust = -E^-1 dF/dag,
+  // with E = dF/dxdot in closed form (state_derivative_matrix) and dF/dag by forward-mode AD.
+  using Jet1 = ceres::Jet<double, 1>;  // slot: alpha_gust
+  const Jet1 zero(0.0);
+  const std::array<Jet1, 4> xdot{zero, zero, zero, zero};
+  const std::array<Jet1, 4> x{Jet1(setup.point.speed_m_s), Jet1(setup.trim.alpha_rad), zero,
+                              Jet1(setup.trim.theta_rad)};
+  const std::array<Jet1, 2> u{Jet1(setup.trim.elevator_rad), Jet1(setup.trim.throttle)};
+  const std::array<Jet1, 4> r =
+      longitudinal_residual(setup.plant, setup.point.density_kg_m3, xdot, x, u, Jet1(0.0, 0));
+  const std::array<double, 4> gust_input =
+      state_derivative_matrix(setup.plant, setup.point.density_kg_m3, setup.point.speed_m_s)
+          .minus_inverse_times({r[0].v[0], r[1].v[0], r[2].v[0], r[3].v[0]});
+  for (int i = 0; i < 4; ++i) setup.gust_input[i] = gust_input[i];
   // Delta nz = (V0/g)(dq - dalphadot) - sin(gamma0) dgamma: the gust enters through alphadot.
   setup.gust_nz = -setup.point.speed_m_s / kGravity_m_s2 * setup.gust_input[kAlpha];
   return setup;
