@@ -90,6 +90,17 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
   const double sin_gamma = std::sin(point.flight_path_rad), cos_gamma = std::cos(point.flight_path_rad);
   bool converged = false;
   double residual_norm = 0.0;
+  // Records the residual's size; true when Newton must stop here: the residual is not finite
+  // (residual_norm = infinity) or within the tolerance (converged).
+  const auto settled = [&](double f0, double f1, double f2) {
+    if (!std::isfinite(f0) || !std::isfinite(f1) || !std::isfinite(f2)) {
+      residual_norm = std::numeric_limits<double>::infinity();
+      return true;
+    }
+    residual_norm = std::max({std::abs(f0), std::abs(f1), std::abs(f2)});
+    converged = residual_norm <= options.tolerance * weight;
+    return converged;
+  };
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     result.iterations = iteration + 1;
     if (iteration > 0) {
@@ -97,15 +108,7 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       // Jacobian is formed only when another step is needed.
       const std::array<double, 3> r =
           steady_residual(plant, point, sin_gamma, cos_gamma, alpha, elevator, throttle);
-      residual_norm = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(r[2])});
-      if (!std::isfinite(r[0]) || !std::isfinite(r[1]) || !std::isfinite(r[2])) {
-        residual_norm = std::numeric_limits<double>::infinity();  // not finite
-        break;
-      }
-      if (residual_norm <= options.tolerance * weight) {
-        converged = true;
-        break;
-      }
+      if (settled(r[0], r[1], r[2])) break;
     }
     const Jet3 ja(alpha, 0), je(elevator, 1), jt(throttle, 2);
     const std::array<Jet3, 3> r = steady_residual(plant, point, sin_gamma, cos_gamma, ja, je, jt);
@@ -115,15 +118,7 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
       F[i] = r[i].a;
       J.row(i) = r[i].v.transpose();
     }
-    residual_norm = F.cwiseAbs().maxCoeff();
-    if (!F.allFinite()) {
-      residual_norm = std::numeric_limits<double>::infinity();  // not finite
-      break;
-    }
-    if (residual_norm <= options.tolerance * weight) {
-      converged = true;
-      break;
-    }
+    if (iteration == 0 && settled(F[0], F[1], F[2])) break;  // later ones were checked above
     // The closed-form 3 x 3 inverse (a singular J gives a non-finite step, caught below).
     const Eigen::Vector3d step = -(J.inverse() * F);
     if (!step.allFinite()) break;
