@@ -71,6 +71,7 @@ set(MORPHFQ_SOURCES
   src/control/benchmark_suite.cpp
   src/control/design.cpp
   src/control/pareto.cpp
+  src/core/eigen_decomposition.cpp
   src/core/enum_names.cpp
   src/core/polynomial.cpp
   src/fit/linear_least_squares.cpp

@@ -1,4 +1,4 @@
-# One GoogleTest executable per tests/<stage>/*_test.cpp, each test registered with CTest.
+# GoogleTest programs, one per pipeline stage, each test registered with CTest.
 find_package(GTest 1.12 REQUIRED)
 include(GoogleTest)
 
@@ -55,6 +55,7 @@ set(MORPHFQ_TEST_SOURCES
   simulation/validation_test.cpp)
 list(TRANSFORM MORPHFQ_TEST_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 set(MORPHFQ_TEST_SUPPORT
+  support/default_open_loop.cpp
   support/eigen_reference.cpp
   support/navion.cpp
   support/run_cli.cpp)
@@ -67,9 +68,22 @@ if(MORPHFQ_TEST_SUPPORT)
   add_dependencies(morphfq_test_support morphfq_cli)
 endif()
 
+# One test program per pipeline stage (tests/<stage>/*_test.cpp linked together, e.g.
+# morphfq_analysis_tests): eleven links instead of one a file, and with MORPHFQ_UNITY_BUILD the
+# files of a stage compile as one unit, so GoogleTest's and Eigen's headers are parsed once a
+# stage instead of once a file. CTest still sees every TEST by its own name.
+set(MORPHFQ_TEST_STAGES)
 foreach(source IN LISTS MORPHFQ_TEST_SOURCES)
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+  get_filename_component(folder ${source} DIRECTORY)
+  get_filename_component(stage ${folder} NAME)
+  list(APPEND MORPHFQ_TEST_STAGES ${stage})
+  list(APPEND MORPHFQ_TEST_SOURCES_${stage} ${source})
+endforeach()
+list(REMOVE_DUPLICATES MORPHFQ_TEST_STAGES)
+
+foreach(stage IN LISTS MORPHFQ_TEST_STAGES)
+  set(name morphfq_${stage}_tests)
+  add_executable(${name} ${MORPHFQ_TEST_SOURCES_${stage}})
   target_link_libraries(${name} PRIVATE morphfq morphfq_warnings GTest::gtest_main
                         Ceres::ceres NLopt::nlopt_cxx nlohmann_json::nlohmann_json yaml-cpp
                         PkgConfig::MATIO)
@@ -77,9 +91,12 @@ foreach(source IN LISTS MORPHFQ_TEST_SOURCES)
     target_link_libraries(${name} PRIVATE morphfq_test_support)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # The test programs' own code at -O1 in Release (the library they test stays at -O3): a
-  # quarter less compile time, and nothing in a test body is hot.
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${MORPHFQ_UNITY_BUILD}
+                        UNITY_BUILD_BATCH_SIZE 0)
+  # The test programs' own code at -O1 in Release (the library they test stays at -O3) and at
+  # -O0 in the sanitizer pass (the library stays at -O1): nothing in a test body is hot, and
+  # it compiles in a quarter (Release) to a half (Sanitize) less time.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1> $<$<CONFIG:Sanitize>:-O0>)
   target_compile_definitions(${name} PRIVATE
     MORPHFQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MORPHFQ_CLI="$<TARGET_FILE:morphfq_cli>")

@@ -6,9 +6,8 @@
 #include <cstdint>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
-
 #include "core/complex_magnitude.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/units.hpp"
 
 namespace morphfq {
@@ -34,7 +33,7 @@ Eigen::VectorXcd polynomial_roots(const Eigen::VectorXd& p) {
   Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(degree, degree);
   for (Eigen::Index i = 1; i < degree; ++i) companion(i, i - 1) = 1.0;
   for (Eigen::Index i = 0; i < degree; ++i) companion(i, degree - 1) = -p[i] / p[degree];
-  return Eigen::EigenSolver<Eigen::MatrixXd>(companion, false).eigenvalues();
+  return eigenvalues_of(companion);
 }
 
 namespace {

@@ -1,7 +1,5 @@
 #include "morphfq/report/design_report.hpp"
 
-#include <Eigen/Eigenvalues>
-
 #include <array>
 #include <cmath>
 #include <optional>
@@ -9,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/json_number.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/report/json_report.hpp"
 
@@ -110,7 +109,7 @@ namespace {
 // loop (the command prefilter of the two-degree-of-freedom law): then A's own are listed.
 Eigen::VectorXcd eigenvalues_of_a(const ClosedLoopResult& r) {
   if (r.modes.eigenvalues.size() == r.system.A.rows()) return r.modes.eigenvalues;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(r.system.A, false).eigenvalues();
+  return eigenvalues_of(r.system.A);
 }
 
 }  // namespace

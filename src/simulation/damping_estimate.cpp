@@ -9,10 +9,10 @@
 #include <ceres/ceres.h>
 #include <ceres/dynamic_numeric_diff_cost_function.h>
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "core/complex_magnitude.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/error.hpp"
 
 namespace morphfq {
@@ -205,7 +205,7 @@ std::vector<std::complex<double>> matrix_pencil_poles(const Eigen::MatrixXd& sam
   const Eigen::MatrixXd V = svd.matrixV().leftCols(M);
   // Shift invariance of the signal subspace: V2 = V1 Psi, eig(Psi) = z.
   const Eigen::MatrixXd psi = V.topRows(L).colPivHouseholderQr().solve(V.bottomRows(L));
-  const Eigen::VectorXcd z = Eigen::EigenSolver<Eigen::MatrixXd>(psi, false).eigenvalues();
+  const Eigen::VectorXcd z = eigenvalues_of(psi);
   std::vector<std::complex<double>> poles;
   for (Eigen::Index i = 0; i < z.size(); ++i) {
     if (!(std::abs(z[i]) > 1e-300)) continue;

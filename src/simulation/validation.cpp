@@ -11,10 +11,10 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
 #include "morphfq/analysis/closed_loop.hpp"
 #include "morphfq/analysis/modes.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/error.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
 #include "morphfq/simulation/discretize.hpp"
@@ -108,8 +108,8 @@ SampledLoopComparison compare_sampled_loop(const SimulationSetup& setup, double 
   const StateSpace continuous = closed_loop_system(setup.aircraft, setup.controller, setup.gains);
   const ModeAnalysis continuous_modes = identify_modes(continuous.A);
 
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(sampled.A, true);
-  c.discrete_poles = solver.eigenvalues();
+  const EigenDecomposition eigen = eigen_decomposition(sampled.A);
+  c.discrete_poles = eigen.values;
   c.equivalent_poles = continuous_equivalent_poles(c.discrete_poles, sample_time_s);
   c.spectral_radius = c.discrete_poles.cwiseAbs().maxCoeff();
   c.stable = c.spectral_radius < 1.0;
@@ -131,8 +131,7 @@ SampledLoopComparison compare_sampled_loop(const SimulationSetup& setup, double 
   }
   // The principal logarithm of the transition over T, V diag(ln z / T) V^-1, keeps the
   // eigenvectors, so the modes are identified by participation as for the continuous loop.
-  const Eigen::MatrixXcd V = solver.eigenvectors();
-  const Eigen::MatrixXcd log_map = V * c.equivalent_poles.asDiagonal() * V.partialPivLu().inverse();
+  const Eigen::MatrixXcd log_map = eigen.right * c.equivalent_poles.asDiagonal() * eigen.left;
   const ModeAnalysis sampled_modes = identify_modes(log_map.real());
   c.phugoid = compare_mode(continuous_modes.phugoid, sampled_modes.phugoid, tolerance);
   c.short_period =

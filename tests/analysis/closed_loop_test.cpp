@@ -13,20 +13,12 @@
 #include "morphfq/core/error.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
+#include "support/default_open_loop.hpp"
 
 namespace morphfq {
 namespace {
 
-// The default problem's aircraft at its flight condition (60 m/s, 2000 m, lambda = rho = 0).
-const OpenLoopResult& default_open_loop() {
-  static const OpenLoopResult open = [] {
-    const Problem problem = default_problem();
-    const AircraftModel model = AircraftModel::from_problem(problem);
-    return evaluate_open_loop(model, make_operating_point(problem.flight_condition),
-                              problem.requirements);
-  }();
-  return open;
-}
+using test::default_open_loop;
 
 ControllerSpec pid(double tau, bool auto_throttle) {
   ControllerSpec c;

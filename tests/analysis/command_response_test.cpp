@@ -16,9 +16,12 @@
 #include "morphfq/core/error.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/simulation/discretize.hpp"
+#include "support/default_open_loop.hpp"
 
 namespace morphfq {
 namespace {
+
+using test::default_open_loop;
 
 // x1_dot = x2, x2_dot = wn^2 (u - x1) - 2 zeta wn x2: theta = x1 follows
 // wn^2 / (s^2 + 2 zeta wn s + wn^2); the "elevator" is x2 (= theta_dot).
@@ -155,17 +158,6 @@ TEST(CommandResponse, BadRequirementsNameTheKey) {
   q.settling_band_pct = 2.0;
   q.overshoot_pct = -1.0;
   EXPECT_THROW(validate(q), InputError);
-}
-
-// The default problem's aircraft and a two-degree-of-freedom PID with prefilter.
-const OpenLoopResult& default_open_loop() {
-  static const OpenLoopResult open = [] {
-    const Problem problem = default_problem();
-    const AircraftModel model = AircraftModel::from_problem(problem);
-    return evaluate_open_loop(model, make_operating_point(problem.flight_condition),
-                              problem.requirements);
-  }();
-  return open;
 }
 
 TEST(CommandResponse, SearchPathAgreesWithTheEigenDecompositionOfTheClosedLoop) {

@@ -19,19 +19,13 @@
 #include "morphfq/io/frequency_response_csv.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
+#include "support/default_open_loop.hpp"
 #include "support/run_cli.hpp"
 
 namespace morphfq {
 namespace {
 
-const OpenLoopResult& default_open_loop() {
-  static const OpenLoopResult open = [] {
-    const Problem problem = default_problem();
-    return evaluate_open_loop(AircraftModel::from_problem(problem),
-                              make_operating_point(problem.flight_condition), problem.requirements);
-  }();
-  return open;
-}
+using test::default_open_loop;
 
 std::complex<double> from_bode(const FrequencyResponse& r, std::size_t k) {
   return std::polar(std::pow(10.0, r.gain_db[k] / 20.0), deg_to_rad(r.phase_deg[k]));

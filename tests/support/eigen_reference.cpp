@@ -1,18 +1,18 @@
 #include "support/eigen_reference.hpp"
 
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
 
 namespace morphfq::test {
 
 Shares eigenvector_shares(const Eigen::MatrixXd& A, std::complex<double> s) {
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(A, true);
-  const Eigen::MatrixXcd right = solver.eigenvectors();
-  const Eigen::MatrixXcd left = right.inverse();
+  const EigenDecomposition eigen = eigen_decomposition(A);
+  const Eigen::MatrixXcd& right = eigen.right;
+  const Eigen::MatrixXcd& left = eigen.left;
   Eigen::Index i = 0;
-  (solver.eigenvalues().array() - s).abs().minCoeff(&i);
+  (eigen.values.array() - s).abs().minCoeff(&i);
   double total = 0.0;
   Eigen::VectorXd p(A.rows());
   for (Eigen::Index k = 0; k < A.rows(); ++k) {
