@@ -116,17 +116,26 @@ std::vector<double> percentiles(std::vector<double> values, const std::vector<do
                values.end());
   std::vector<double> out(levels.size(), std::numeric_limits<double>::quiet_NaN());
   if (values.empty()) return out;
-  std::sort(values.begin(), values.end());
-  for (std::size_t k = 0; k < levels.size(); ++k) {
+  // Order statistics by selection, levels in ascending order: after nth_element at `below`
+  // everything past it is >= values[below], so the next order statistic is the minimum of
+  // the rest and the next selection needs only [below, end).
+  std::vector<std::size_t> order(levels.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&levels](std::size_t a, std::size_t b) { return levels[a] < levels[b]; });
+  auto first = values.begin();
+  for (const std::size_t k : order) {
     const double position =
         std::clamp(levels[k], 0.0, 1.0) * static_cast<double>(values.size() - 1);
     const std::size_t below = static_cast<std::size_t>(std::floor(position));
-    const std::size_t above = std::min(below + 1, values.size() - 1);
+    const auto at = values.begin() + static_cast<std::ptrdiff_t>(below);
+    std::nth_element(first, at, values.end());
+    first = at;
+    const double low = *at;
+    const double high = below + 1 < values.size() ? *std::min_element(at + 1, values.end()) : low;
     const double t = position - static_cast<double>(below);
     // Equal neighbours (an infinite gain margin among them) need no interpolation.
-    out[k] = (t == 0.0 || values[above] == values[below])
-                 ? values[below]
-                 : values[below] + t * (values[above] - values[below]);
+    out[k] = (t == 0.0 || high == low) ? low : low + t * (high - low);
   }
   return out;
 }

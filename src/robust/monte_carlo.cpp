@@ -15,20 +15,91 @@ namespace morphfq {
 namespace {
 
 constexpr int kProgressEvery = 256;
+// Samples per block of the influence statistics. Threads take whole blocks and the blocks
+// are combined in block order, so the sums do not depend on the thread count.
+constexpr int kBlock = 256;
 
-// Evaluates samples [begin, end) into `out`, with one reusable model copy.
+// Centred moments of the coordinates x and the margin m over the trimmed samples of a
+// block: n, the means, sum (x - mean_x)^2, sum (x - mean_x)(m - mean_m), sum (m - mean_m)^2.
+struct BlockMoments {
+  double n = 0.0, mean_m = 0.0, smm = 0.0;
+  std::vector<double> mean_x, sxx, sxm;
+};
+
+// Two passes over one block's trimmed samples (rows of x, p values each).
+BlockMoments block_moments(const std::vector<double>& x, const std::vector<double>& m,
+                           std::size_t p) {
+  BlockMoments b;
+  b.mean_x.assign(p, 0.0);
+  b.sxx.assign(p, 0.0);
+  b.sxm.assign(p, 0.0);
+  b.n = static_cast<double>(m.size());
+  if (m.empty()) return b;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    for (std::size_t k = 0; k < p; ++k) b.mean_x[k] += x[i * p + k];
+    b.mean_m += m[i];
+  }
+  for (double& v : b.mean_x) v /= b.n;
+  b.mean_m /= b.n;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const double dm = m[i] - b.mean_m;
+    b.smm += dm * dm;
+    for (std::size_t k = 0; k < p; ++k) {
+      const double dx = x[i * p + k] - b.mean_x[k];
+      b.sxx[k] += dx * dx;
+      b.sxm[k] += dx * dm;
+    }
+  }
+  return b;
+}
+
+// Chan's update: the moments of the union of `into` and `b`.
+void combine_moments(BlockMoments& into, const BlockMoments& b) {
+  if (b.n == 0.0) return;
+  if (into.n == 0.0) {
+    into = b;
+    return;
+  }
+  const double n = into.n + b.n, w = into.n * b.n / n;
+  const double dm = b.mean_m - into.mean_m;
+  into.smm += b.smm + dm * dm * w;
+  for (std::size_t k = 0; k < into.mean_x.size(); ++k) {
+    const double dx = b.mean_x[k] - into.mean_x[k];
+    into.sxx[k] += b.sxx[k] + dx * dx * w;
+    into.sxm[k] += b.sxm[k] + dx * dm * w;
+    into.mean_x[k] += dx * b.n / n;
+  }
+  into.mean_m += dm * b.n / n;
+  into.n = n;
+}
+
+// Evaluates samples [begin, end) (whole blocks but the last) into `out` and the moments of
+// their blocks into `moments`, with one reusable model copy and coordinate buffer.
 void evaluate_range(const UncertaintyModel& uncertainty, const DesignOptions& options,
                     const OperatingPoint& point, const DesignPoint& design, unsigned seed,
                     int begin, int end, std::vector<CandidateEvaluation>& out,
-                    std::vector<double>& coordinates, std::atomic<int>& done,
+                    std::vector<BlockMoments>& moments, std::atomic<int>& done,
                     const std::function<void(int)>* progress) {
   AircraftModel model = uncertainty.nominal();
   const std::size_t p = static_cast<std::size_t>(uncertainty.dimension());
+  std::vector<double> x, margins;
+  x.reserve(p * kBlock);
+  margins.reserve(kBlock);
+  std::vector<double> sample(p);
   for (int i = begin; i < end; ++i) {
-    double* x = coordinates.data() + p * static_cast<std::size_t>(i);
-    draw_sample(uncertainty, seed, static_cast<std::uint64_t>(i), x);
-    uncertainty.apply(x, model);
-    out[static_cast<std::size_t>(i)] = evaluate_candidate(model, options, point, design);
+    draw_sample(uncertainty, seed, static_cast<std::uint64_t>(i), sample.data());
+    uncertainty.apply(sample.data(), model);
+    const CandidateEvaluation& e = out[static_cast<std::size_t>(i)] =
+        evaluate_candidate(model, options, point, design);
+    if (e.trimmed) {
+      x.insert(x.end(), sample.begin(), sample.end());
+      margins.push_back(e.margin);
+    }
+    if ((i + 1) % kBlock == 0 || i + 1 == end) {
+      moments[static_cast<std::size_t>(i / kBlock)] = block_moments(x, margins, p);
+      x.clear();
+      margins.clear();
+    }
     const int count = done.fetch_add(1) + 1;
     if (progress && *progress && count % kProgressEvery == 0) (*progress)(count);
   }
@@ -64,22 +135,24 @@ MonteCarloResult run_monte_carlo(const UncertaintyModel& uncertainty, const Desi
   r.reliability = mc.reliability;
   r.evaluations.resize(static_cast<std::size_t>(mc.samples));
   const std::size_t p = static_cast<std::size_t>(uncertainty.dimension());
-  std::vector<double> coordinates(p * static_cast<std::size_t>(mc.samples));  // row i: sample i
+  const int blocks = (mc.samples + kBlock - 1) / kBlock;
+  std::vector<BlockMoments> moments(static_cast<std::size_t>(blocks));
   std::atomic<int> done{0};
-  const int jobs = std::min(mc.jobs, mc.samples);
+  const int jobs = std::min(mc.jobs, blocks);
   if (jobs == 1) {
     evaluate_range(uncertainty, options, point, design, mc.seed, 0, mc.samples, r.evaluations,
-                   coordinates, done, &mc.progress);
+                   moments, done, &mc.progress);
   } else {
-    // Contiguous blocks; worker 0 reports progress. Sample i's numbers depend on (seed, i)
-    // only, so the blocks give exactly the one-thread result.
+    // Contiguous runs of whole blocks; worker 0 reports progress. Sample i's numbers depend
+    // on (seed, i) only, so the blocks give exactly the one-thread result.
     std::vector<std::thread> workers;
     for (int j = 0; j < jobs; ++j) {
-      const int begin = static_cast<int>(static_cast<long long>(mc.samples) * j / jobs);
-      const int end = static_cast<int>(static_cast<long long>(mc.samples) * (j + 1) / jobs);
+      const int begin = static_cast<int>(static_cast<long long>(blocks) * j / jobs) * kBlock;
+      const int end = std::min(
+          mc.samples, static_cast<int>(static_cast<long long>(blocks) * (j + 1) / jobs) * kBlock);
       workers.emplace_back(evaluate_range, std::cref(uncertainty), std::cref(options),
                            std::cref(point), std::cref(design), mc.seed, begin, end,
-                           std::ref(r.evaluations), std::ref(coordinates), std::ref(done),
+                           std::ref(r.evaluations), std::ref(moments), std::ref(done),
                            j == 0 ? &mc.progress : nullptr);
     }
     for (std::thread& w : workers) w.join();
@@ -98,6 +171,7 @@ MonteCarloResult run_monte_carlo(const UncertaintyModel& uncertainty, const Desi
                                   required.begin() + kCommandRequirementFirst + kCommandMarginCount,
                                   [](bool b) { return b; });
   std::array<std::vector<double>, kFigures> figures;
+  for (std::vector<double>& f : figures) f.reserve(r.evaluations.size());
   double worst_margin = 0.0;
   for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
     const CandidateEvaluation& e = r.evaluations[i];
@@ -145,37 +219,20 @@ MonteCarloResult run_monte_carlo(const UncertaintyModel& uncertainty, const Desi
     std::copy(values.begin(), values.end(), figure.values.begin());
     r.percentiles.push_back(figure);
   }
-  r.worst_x = Eigen::Map<const Eigen::VectorXd>(
-      coordinates.data() + p * static_cast<std::size_t>(r.worst), static_cast<Eigen::Index>(p));
+  r.worst_x = draw_sample(uncertainty, mc.seed, static_cast<std::uint64_t>(r.worst));
   r.worst_evaluation = r.evaluations[static_cast<std::size_t>(r.worst)];
   r.worst_failed = std::string(failed_requirement(r.worst_evaluation, options));
 
   // Influence: the Pearson correlation of each coordinate with the margin over the trimmed
-  // samples, two passes over the rows (means, then centred sums).
-  std::vector<double> mean_x(p, 0.0), sxy(p, 0.0), sxx(p, 0.0);
-  double mean_m = 0.0, smm = 0.0, n = 0.0;
-  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
-    if (!r.evaluations[i].trimmed) continue;
-    const double* x = coordinates.data() + p * i;
-    for (std::size_t k = 0; k < p; ++k) mean_x[k] += x[k];
-    mean_m += r.evaluations[i].margin;
-    n += 1.0;
-  }
-  if (n > 0.0) {
-    for (double& v : mean_x) v /= n;
-    mean_m /= n;
-  }
-  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
-    if (!r.evaluations[i].trimmed) continue;
-    const double* x = coordinates.data() + p * i;
-    const double dm = r.evaluations[i].margin - mean_m;
-    smm += dm * dm;
-    for (std::size_t k = 0; k < p; ++k) {
-      const double dx = x[k] - mean_x[k];
-      sxy[k] += dx * dm;
-      sxx[k] += dx * dx;
-    }
-  }
+  // samples, from the blocks' centred moments.
+  BlockMoments total;
+  total.mean_x.assign(p, 0.0);
+  total.sxx.assign(p, 0.0);
+  total.sxm.assign(p, 0.0);
+  for (const BlockMoments& b : moments) combine_moments(total, b);
+  const std::vector<double>& sxx = total.sxx;
+  const std::vector<double>& sxy = total.sxm;
+  const double smm = total.smm;
   for (std::size_t k = 0; k < p; ++k) {
     const double c = sxx[k] > 0.0 && smm > 0.0 ? sxy[k] / std::sqrt(sxx[k] * smm) : 0.0;
     r.influence.push_back({static_cast<int>(k), c});

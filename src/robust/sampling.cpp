@@ -1,7 +1,6 @@
 #include "morphfq/robust/sampling.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace morphfq {
 
@@ -35,12 +34,18 @@ double SampleStream::standard_normal() {
     has_spare_ = false;
     return spare_;
   }
-  // Box-Muller: r = sqrt(-2 ln u1), (r cos 2 pi u2, r sin 2 pi u2) are independent N(0, 1).
-  const double r = std::sqrt(-2.0 * std::log(uniform01()));
-  const double angle = 2.0 * std::numbers::pi * uniform01();
-  spare_ = r * std::sin(angle);
+  // Marsaglia's polar method: (u, v) uniform in the unit disc, s = u^2 + v^2; then
+  // u f and v f with f = sqrt(-2 ln s / s) are independent N(0, 1) (no sine or cosine).
+  double u = 0.0, v = 0.0, s = 0.0;
+  do {
+    u = uniform_pm1();
+    v = uniform_pm1();
+    s = u * u + v * v;
+  } while (s >= 1.0 || s == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = v * f;
   has_spare_ = true;
-  return r * std::cos(angle);
+  return u * f;
 }
 
 void draw_sample(const UncertaintyModel& model, std::uint64_t seed, std::uint64_t index,

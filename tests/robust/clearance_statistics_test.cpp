@@ -2,6 +2,8 @@
 // values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <vector>
 
@@ -98,6 +100,25 @@ TEST(Percentile, InterpolatesBetweenOrderStatisticsLikeNumpy) {
   const double inf = INFINITY;
   EXPECT_EQ(percentile({1.0, inf, inf}, 0.75), inf);
   EXPECT_DOUBLE_EQ(percentile({1.0, 2.0, inf}, 0.25), 1.5);
+}
+
+// Several levels in one call, given out of order, on shuffled data with ties: each equals
+// the interpolation between neighbours of the fully sorted values (numpy's 'linear').
+TEST(Percentile, SeveralLevelsInAnyOrderMatchTheSortedInterpolation) {
+  std::vector<double> v;
+  for (int i = 0; i < 1000; ++i) v.push_back(static_cast<double>((i * 7919) % 613) / 10.0);
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  const std::vector<double> levels = {0.99, 0.01, 0.5, 0.05, 0.95, 0.5};
+  const std::vector<double> got = percentiles(v, levels);
+  ASSERT_EQ(got.size(), levels.size());
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const double position = levels[k] * 999.0;
+    const auto below = static_cast<std::size_t>(std::floor(position));
+    const double t = position - static_cast<double>(below);
+    const double expected = sorted[below] + t * (sorted[below + 1] - sorted[below]);
+    EXPECT_DOUBLE_EQ(got[k], expected) << "level " << levels[k];
+  }
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ class SampleStream {
   std::uint64_t next();
   double uniform01();        ///< in (0, 1), 53 random bits
   double uniform_pm1();      ///< in (-1, 1)
-  double standard_normal();  ///< Box-Muller (both values used in turn)
+  double standard_normal();  ///< Marsaglia polar method (both values used in turn)
 
  private:
   std::uint64_t state_;
