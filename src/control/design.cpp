@@ -562,16 +562,21 @@ CandidateEvaluation evaluate(const AircraftModel& model, const DesignOptions& o,
 
 // The candidate on the nominal model and every scenario model: the worst (largest penalised)
 // evaluation, with the nominal regularisation. `loes_warm` warm-starts the nominal model's
-// equivalent-system fit (the scenarios' fits start cold).
+// equivalent-system fit; each scenario's fit starts from this candidate's nominal fit (the
+// scenarios are perturbations of the nominal), or cold when the nominal has none.
 CandidateEvaluation evaluate_worst(const AircraftModel& model, const DesignOptions& o,
                                    const Box& box, const OperatingPoint& base_point,
                                    const DesignPoint& candidate, double* regular,
                                    std::optional<LoesParameters>* loes_warm) {
   double extra = 0.0;
-  CandidateEvaluation worst = evaluate(model, o, box, base_point, candidate, &extra, loes_warm);
+  std::optional<LoesParameters> nominal_fit = loes_warm ? *loes_warm : std::nullopt;
+  CandidateEvaluation worst = evaluate(model, o, box, base_point, candidate, &extra, &nominal_fit);
+  if (loes_warm) *loes_warm = nominal_fit;
   if (regular) *regular = extra;
   for (const AircraftModel& scenario : o.scenarios) {
-    CandidateEvaluation e = evaluate(scenario, o, box, base_point, candidate);
+    std::optional<LoesParameters> scenario_fit = nominal_fit;
+    CandidateEvaluation e = evaluate(scenario, o, box, base_point, candidate, nullptr,
+                                     o.requirements.equivalent_system ? &scenario_fit : nullptr);
     if (e.penalised > worst.penalised) worst = e;
   }
   return worst;

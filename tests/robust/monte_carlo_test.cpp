@@ -252,6 +252,30 @@ TEST(RobustDesign, SigmaPointDesignHasABetterWorstScenarioThanTheNominalDesign) 
   EXPECT_LE(robust.worst_margin, robust.nominal_margin);
 }
 
+// requirements.equivalent_system in a robust design: each scenario's LOES fit starts from the
+// candidate's nominal fit (one solve instead of the multi-start). The worst scenario the
+// search ranked must be what cold multi-start fits on every scenario model give for the same
+// design (design_robust re-evaluates each model with evaluate_candidate, which fits cold).
+TEST(RobustDesign, WarmStartedScenarioEquivalentSystemFitsMatchColdFits) {
+  const Problem problem =
+      load_problem(MORPHFQ_SOURCE_DIR "/problems/morphing_pitch_damper_loes.yaml");
+  ASSERT_TRUE(problem.requirements.equivalent_system);
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  DesignOptions options = design_options_from_problem(problem);
+  options.max_evaluations = 60;
+  const UncertaintyModel u(model, mass_and_cmq(0.2, 0.4));
+  RobustDesignSpec spec;
+  spec.scenarios = ScenarioSet::sigma_points;
+  spec.k = 2.0;
+  const RobustDesignResult r =
+      design_robust(u, make_operating_point(problem.flight_condition), options, spec, 1);
+  ASSERT_EQ(r.scenarios, 5);
+  ASSERT_TRUE(r.worst.trimmed && r.worst.stable);
+  ASSERT_LT(std::abs(r.worst.equivalent_system_margin), 10.0);  // fitted, not a default
+  EXPECT_NEAR(r.design.evaluation.margin, r.worst_margin, 1e-6);
+  EXPECT_NEAR(r.design.evaluation.equivalent_system_margin, r.worst.equivalent_system_margin, 1e-6);
+}
+
 // design.robust in `schedule`: with the scenario models in the design options, the search at
 // every grid point ranks its designs by the worst margin over the nominal and the scenarios:
 // each point's reported margin is that worst margin, recomputed here model by model, while
