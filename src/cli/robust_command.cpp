@@ -78,7 +78,17 @@ int run(RobustCommand c) {
   const int jobs = c.jobs.value_or(1);
   if (jobs < 1 || jobs > 256)
     throw InputError("option --jobs: must be in [1, 256] (got " + std::to_string(jobs) + ")");
-  if (c.scenarios) problem.robust_design.scenarios = scenario_set_from_string(*c.scenarios);
+  if (c.scenarios) {
+    const auto set = kScenarioSetNames.find(*c.scenarios);
+    if (!set) {
+      throw InputError("option --scenarios: unknown scenario set '" + *c.scenarios +
+                       "'; valid names: " + kScenarioSetNames.valid_names());
+    }
+    problem.robust_design.scenarios = *set;
+  }
+  if (c.scenario_k && !(*c.scenario_k > 0.0 && *c.scenario_k <= 10.0)) {
+    throw InputError(format("option --scenario-k: must lie in (0, 10] (got %g)", *c.scenario_k));
+  }
   if (c.scenario_k) problem.robust_design.k = *c.scenario_k;
   if (c.k && !(*c.k > 0.0 && std::isfinite(*c.k))) {
     throw InputError(format("option --k: must be a finite number > 0 (got %g)", *c.k));
@@ -258,7 +268,6 @@ int run(RobustCommand c) {
     }
     std::cout << "\n";
     percentiles.print(std::cout);
-    std::cout << "  (settling time: not computed, the samples are judged by eigen-analysis)\n";
     std::cout << format("\nWorst sample #%d: margin %+.3f%s\n  deviations: %s\n", mc.worst,
                         clearance_margin(mc.worst_evaluation),
                         mc.worst_failed.empty() ? "" : (", fails " + mc.worst_failed).c_str(),

@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -62,6 +66,59 @@ TEST(RobustCommand, BadDesignFileIsBadInput) {
   const auto run = run_cli("robust --design /nonexistent/design.json --samples 10");
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("--design"), std::string::npos) << run.err;
+}
+
+TEST(RobustCommand, BadScenarioOptionsAreBadInputNamingTheOption) {
+  const auto set = run_cli("robust --scenarios sigma --samples 10");
+  EXPECT_EQ(set.exit_code, 2);
+  EXPECT_NE(set.err.find("--scenarios"), std::string::npos) << set.err;
+  for (const char* k : {"0", "-1", "11", "nan"}) {
+    const auto run = run_cli("robust " + kDesign + " --samples 10 --scenario-k " + k);
+    EXPECT_EQ(run.exit_code, 2) << k;
+    EXPECT_NE(run.err.find("--scenario-k"), std::string::npos) << run.err;
+  }
+}
+
+// The bad uncertainty input, each in a copy of the default problem file: exit 2 and
+// the problem key named.
+TEST(RobustCommand, BadUncertaintySectionIsBadInputNamingTheKey) {
+  std::ifstream in(MORPHFQ_SOURCE_DIR "/problems/morphing_navion.yaml");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string base = buffer.str();
+  const auto replace = [](std::string text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  };
+  base = replace(base, "data/morphing_aero_table.csv",
+                 MORPHFQ_SOURCE_DIR "/problems/data/morphing_aero_table.csv");
+  const std::string cmq = "Cmq: {bound: 0.3, distribution: uniform}";
+  struct Case {
+    std::string problem, key;
+  };
+  const std::vector<Case> cases = {
+      {replace(base, cmq, "Cmqq: {bound: 0.3}"), "uncertainty.parameters.Cmqq"},
+      {replace(base, cmq, "Cmq: {bound: -0.3}"), "uncertainty.parameters.Cmq.bound"},
+      {replace(base, cmq, "Cmq: {bound: .nan}"), "uncertainty.parameters.Cmq.bound"},
+      {replace(base, cmq, "Cmq: {bound: .inf}"), "uncertainty.parameters.Cmq.bound"},
+      {replace(base, cmq, "Cmq: {bound: 0.3, distribution: gauss}"),
+       "uncertainty.parameters.Cmq.distribution"},
+      {replace(base, "  fit_scale: 1.0", "  fit_scale: -1.0"), "uncertainty.fit_scale"},
+      {replace(replace(base, "basis: poly22", "basis: biquadratic"), "  fit_scale: 1.0",
+               "  fit_covariance: true\n  fit_scale: 1.0"),
+       "uncertainty.fit_covariance"},
+  };
+  const std::string dir = test::make_temp_dir("robust_bad_uncertainty");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string file = (std::filesystem::path(dir) / ("p" + std::to_string(i) + ".yaml"));
+    std::ofstream(file) << cases[i].problem;
+    const auto run = run_cli("robust '" + file + "' " + kDesign + " --samples 10");
+    EXPECT_EQ(run.exit_code, 2) << cases[i].key << ": " << run.err;
+    EXPECT_NE(run.err.find(cases[i].key), std::string::npos) << run.err;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
