@@ -187,8 +187,12 @@ std::string robust_histogram_script(const std::string& data_path, const std::str
   const std::size_t columns = 2;
   const std::size_t rows = (shown.size() + columns - 1) / columns;
   std::ostringstream s;
+  // The second title line says how to read the panels: a normalised margin is >= 0 where
+  // the requirement is met, and +10 is the clamp (far from the limit, or no crossover).
   s << "set multiplot layout " << rows << "," << columns << " title \"" << gnuplot_escape(title)
-    << "\"\nset style fill solid 0.6\nset ylabel 'samples'\nset arrow from 0, graph 0 to 0, "
+    << "\\nnormalised margins (met at >= 0, red line: the Level-1 limit; +10: clamped, far from "
+       "the limit or no crossover)\"\nset style fill solid 0.6\nset ylabel 'samples'\nset arrow "
+       "from 0, graph 0 to 0, "
        "graph 1 nohead lw 2 lc rgb '#d62728'\nbin(x, w) = w * floor(x / w) + w / 2\n";
   for (const std::size_t k : shown) {
     const std::size_t column = 5 + k;  // sample level pass margin, then the requirements

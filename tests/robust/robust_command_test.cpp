@@ -2,6 +2,7 @@
 // read back from `morphfq design --out`.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -117,6 +118,55 @@ TEST(RobustCommand, BadUncertaintySectionIsBadInputNamingTheKey) {
     const auto run = run_cli("robust '" + file + "' " + kDesign + " --samples 10");
     EXPECT_EQ(run.exit_code, 2) << cases[i].key << ": " << run.err;
     EXPECT_NE(run.err.find(cases[i].key), std::string::npos) << run.err;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// --out: the per-sample data behind the plots agrees with the JSON (one row per sample, Level 1
+// exactly on the passing rows, as many as monte_carlo.passed, the scatter's coordinates those
+// of the two most influential parameters: sign of their correlation with the margin), and
+// with gnuplot installed both plots are written.
+TEST(RobustCommand, OutWritesTheSamplesBehindTheHistogramsAndTheScatter) {
+  const std::string dir = test::make_temp_dir("robust_out");
+  const auto run =
+      run_cli("robust " + kDesign + " --samples 300 --json --quiet --out '" + dir + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json j = json::parse(run.out);
+  std::ifstream data(std::filesystem::path(dir) / "robust_samples.dat");
+  std::string line;
+  ASSERT_TRUE(std::getline(data, line));
+  EXPECT_EQ(line.rfind("# sample level pass margin", 0), 0u) << line;
+  int passed = 0;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(data, line)) {
+    std::istringstream fields(line);
+    std::vector<double> v;
+    for (double x; fields >> x;) v.push_back(x);
+    ASSERT_EQ(v.size(), 4u + 13u + 2u) << line;
+    EXPECT_EQ(v[0], static_cast<double>(rows.size()));
+    EXPECT_EQ(v[1] == 1.0, v[2] == 1.0) << line;
+    passed += v[2] == 1.0;
+    rows.push_back(v);
+  }
+  ASSERT_EQ(rows.size(), 300u);
+  EXPECT_EQ(passed, j["monte_carlo"]["passed"].get<int>());
+  // The covariance of each scatter coordinate with the margin has the sign of the reported
+  // correlation.
+  double mean_m = 0.0;
+  for (const auto& v : rows) mean_m += v[3] / 300.0;
+  double sxa = 0.0, sxb = 0.0;
+  for (const auto& v : rows) {
+    sxa += v[v.size() - 2] * (v[3] - mean_m);
+    sxb += v[v.size() - 1] * (v[3] - mean_m);
+  }
+  const json& influence = j["monte_carlo"]["influence"];
+  ASSERT_GE(influence.size(), 2u);
+  EXPECT_EQ(sxa > 0.0, influence[0]["correlation"].get<double>() > 0.0);
+  EXPECT_EQ(sxb > 0.0, influence[1]["correlation"].get<double>() > 0.0);
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    for (const char* plot : {"robust_margins.png", "robust_scatter.png"}) {
+      EXPECT_GT(std::filesystem::file_size(std::filesystem::path(dir) / plot), 1000u) << plot;
+    }
   }
   std::filesystem::remove_all(dir);
 }
