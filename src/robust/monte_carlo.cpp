@@ -105,6 +105,120 @@ void evaluate_range(const UncertaintyModel& uncertainty, const DesignOptions& op
   }
 }
 
+// Evaluates every sample into r.evaluations on `jobs` threads; returns the blocks' moments.
+std::vector<BlockMoments> evaluate_samples(const UncertaintyModel& uncertainty,
+                                           const DesignOptions& options,
+                                           const OperatingPoint& point, const DesignPoint& design,
+                                           const MonteCarloOptions& mc, MonteCarloResult& r) {
+  r.evaluations.resize(static_cast<std::size_t>(mc.samples));
+  const int blocks = (mc.samples + kBlock - 1) / kBlock;
+  std::vector<BlockMoments> moments(static_cast<std::size_t>(blocks));
+  std::atomic<int> done{0};
+  const int jobs = std::min(mc.jobs, blocks);
+  if (jobs == 1) {
+    evaluate_range(uncertainty, options, point, design, mc.seed, 0, mc.samples, r.evaluations,
+                   moments, done, &mc.progress);
+  } else {
+    // Contiguous runs of whole blocks; worker 0 reports progress. Sample i's numbers depend
+    // on (seed, i) only, so the blocks give exactly the one-thread result.
+    std::vector<std::thread> workers;
+    for (int j = 0; j < jobs; ++j) {
+      const int begin = static_cast<int>(static_cast<long long>(blocks) * j / jobs) * kBlock;
+      const int end = std::min(
+          mc.samples, static_cast<int>(static_cast<long long>(blocks) * (j + 1) / jobs) * kBlock);
+      workers.emplace_back(evaluate_range, std::cref(uncertainty), std::cref(options),
+                           std::cref(point), std::cref(design), mc.seed, begin, end,
+                           std::ref(r.evaluations), std::ref(moments), std::ref(done),
+                           j == 0 ? &mc.progress : nullptr);
+    }
+    for (std::thread& w : workers) w.join();
+  }
+  if (mc.progress) mc.progress(mc.samples);
+  return moments;
+}
+
+// The counts (passed, Level 1, untrimmable, failures per requirement), the worst sample and
+// the percentiles of the figures, from r.evaluations.
+void tally_samples(const DesignOptions& options, MonteCarloResult& r) {
+  const auto required = required_requirements(options);
+  // The figures (names): zeta_p, zeta_sp, CAP, wn_sp, GM, PM, the design margin and,
+  // when the design tracks a command, the step figures (a sample that never settles counts
+  // as an infinite settling time).
+  constexpr std::size_t kFigures = 10;
+  const std::array<const char*, kFigures> names = {
+      "zeta_p", "zeta_sp",         "CAP",           "wn_sp",      "GM_dB", "PM_deg",
+      "margin", "settling_time_s", "overshoot_pct", "rise_time_s"};
+  const bool tracks = std::any_of(required.begin() + kCommandRequirementFirst,
+                                  required.begin() + kCommandRequirementFirst + kCommandMarginCount,
+                                  [](bool b) { return b; });
+  std::array<std::vector<double>, kFigures> figures;
+  for (std::vector<double>& f : figures) f.reserve(r.evaluations.size());
+  double worst_margin = 0.0;
+  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
+    const CandidateEvaluation& e = r.evaluations[i];
+    if (e.feasible) ++r.passed;
+    if (e.trimmed && e.level1) ++r.level1;
+    if (!e.trimmed) ++r.untrimmable;
+    const double m = e.trimmed ? e.margin : -10.0 - e.trim_excess;
+    if (i == 0 || m < worst_margin) {
+      worst_margin = m;
+      r.worst = static_cast<int>(i);
+    }
+    if (!e.trimmed) continue;
+    const auto req = requirement_margins(e);
+    for (std::size_t k = 0; k < req.size(); ++k) {
+      if (required[k] && req[k] < 0.0) ++r.failures[k];
+    }
+    for (int k = 0; k < 4; ++k) figures[static_cast<std::size_t>(k)].push_back(e.quality_values[k]);
+    figures[4].push_back(e.gain_margin_db);
+    figures[5].push_back(e.phase_margin_deg);
+    figures[6].push_back(e.margin);
+    if (tracks) {
+      const CommandResponse& c = e.command;
+      const bool settles = c.computed && c.reaches_command && std::isfinite(c.settling_time_s);
+      figures[7].push_back(settles ? c.settling_time_s : std::numeric_limits<double>::infinity());
+      figures[8].push_back(c.computed && c.stable ? c.overshoot_pct
+                                                  : std::numeric_limits<double>::quiet_NaN());
+      figures[9].push_back(c.reaches_command ? c.rise_time_s
+                                             : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k == 3 && !required[3]) continue;
+    if ((k == 4 || k == 5) && !required[5]) continue;
+    if (k >= 7 && !tracks) continue;
+    FigurePercentiles figure;
+    figure.name = names[k];
+    const std::vector<double> values =
+        percentiles(std::move(figures[k]),
+                    std::vector<double>(kPercentileLevels.begin(), kPercentileLevels.end()));
+    std::copy(values.begin(), values.end(), figure.values.begin());
+    r.percentiles.push_back(figure);
+  }
+}
+
+// Influence: the Pearson correlation of each of the p coordinates with the margin over the
+// trimmed samples, from the blocks' centred moments; largest |correlation| first.
+std::vector<ParameterInfluence> rank_influence(const std::vector<BlockMoments>& moments,
+                                               std::size_t p) {
+  BlockMoments total;
+  total.mean_x.assign(p, 0.0);
+  total.sxx.assign(p, 0.0);
+  total.sxm.assign(p, 0.0);
+  for (const BlockMoments& b : moments) combine_moments(total, b);
+  std::vector<ParameterInfluence> influence;
+  for (std::size_t k = 0; k < p; ++k) {
+    const double sxx = total.sxx[k], sxm = total.sxm[k], smm = total.smm;
+    const double c = sxx > 0.0 && smm > 0.0 ? sxm / std::sqrt(sxx * smm) : 0.0;
+    influence.push_back({static_cast<int>(k), c});
+  }
+  std::stable_sort(influence.begin(), influence.end(),
+                   [](const ParameterInfluence& a, const ParameterInfluence& b) {
+                     return std::abs(a.correlation) > std::abs(b.correlation);
+                   });
+  return influence;
+}
+
 }  // namespace
 
 double normal_radius(const UncertaintyModel& uncertainty, const Eigen::VectorXd& x) {
@@ -133,114 +247,16 @@ MonteCarloResult run_monte_carlo(const UncertaintyModel& uncertainty, const Desi
   MonteCarloResult r;
   r.samples = mc.samples;
   r.reliability = mc.reliability;
-  r.evaluations.resize(static_cast<std::size_t>(mc.samples));
-  const std::size_t p = static_cast<std::size_t>(uncertainty.dimension());
-  const int blocks = (mc.samples + kBlock - 1) / kBlock;
-  std::vector<BlockMoments> moments(static_cast<std::size_t>(blocks));
-  std::atomic<int> done{0};
-  const int jobs = std::min(mc.jobs, blocks);
-  if (jobs == 1) {
-    evaluate_range(uncertainty, options, point, design, mc.seed, 0, mc.samples, r.evaluations,
-                   moments, done, &mc.progress);
-  } else {
-    // Contiguous runs of whole blocks; worker 0 reports progress. Sample i's numbers depend
-    // on (seed, i) only, so the blocks give exactly the one-thread result.
-    std::vector<std::thread> workers;
-    for (int j = 0; j < jobs; ++j) {
-      const int begin = static_cast<int>(static_cast<long long>(blocks) * j / jobs) * kBlock;
-      const int end = std::min(
-          mc.samples, static_cast<int>(static_cast<long long>(blocks) * (j + 1) / jobs) * kBlock);
-      workers.emplace_back(evaluate_range, std::cref(uncertainty), std::cref(options),
-                           std::cref(point), std::cref(design), mc.seed, begin, end,
-                           std::ref(r.evaluations), std::ref(moments), std::ref(done),
-                           j == 0 ? &mc.progress : nullptr);
-    }
-    for (std::thread& w : workers) w.join();
-  }
-  if (mc.progress) mc.progress(mc.samples);
-
-  const auto required = required_requirements(options);
-  // The figures (names): zeta_p, zeta_sp, CAP, wn_sp, GM, PM, the design margin and,
-  // when the design tracks a command, the step figures (a sample that never settles counts
-  // as an infinite settling time).
-  constexpr std::size_t kFigures = 10;
-  const std::array<const char*, kFigures> names = {
-      "zeta_p", "zeta_sp",         "CAP",           "wn_sp",      "GM_dB", "PM_deg",
-      "margin", "settling_time_s", "overshoot_pct", "rise_time_s"};
-  const bool tracks = std::any_of(required.begin() + kCommandRequirementFirst,
-                                  required.begin() + kCommandRequirementFirst + kCommandMarginCount,
-                                  [](bool b) { return b; });
-  std::array<std::vector<double>, kFigures> figures;
-  for (std::vector<double>& f : figures) f.reserve(r.evaluations.size());
-  double worst_margin = 0.0;
-  for (std::size_t i = 0; i < r.evaluations.size(); ++i) {
-    const CandidateEvaluation& e = r.evaluations[i];
-    if (e.feasible) ++r.passed;
-    if (e.trimmed && e.level1) ++r.level1;
-    if (!e.trimmed) ++r.untrimmable;
-    const double m = e.trimmed ? e.margin : -10.0 - e.trim_excess;
-    if (i == 0 || m < worst_margin) {
-      worst_margin = m;
-      r.worst = static_cast<int>(i);
-    }
-    if (e.trimmed) {
-      const auto req = requirement_margins(e);
-      for (std::size_t k = 0; k < req.size(); ++k) {
-        if (required[k] && req[k] < 0.0) ++r.failures[k];
-      }
-      for (int k = 0; k < 4; ++k)
-        figures[static_cast<std::size_t>(k)].push_back(e.quality_values[k]);
-      figures[4].push_back(e.gain_margin_db);
-      figures[5].push_back(e.phase_margin_deg);
-      figures[6].push_back(e.margin);
-      if (tracks) {
-        const CommandResponse& c = e.command;
-        const bool settles = c.computed && c.reaches_command && std::isfinite(c.settling_time_s);
-        figures[7].push_back(settles ? c.settling_time_s : std::numeric_limits<double>::infinity());
-        figures[8].push_back(c.computed && c.stable ? c.overshoot_pct
-                                                    : std::numeric_limits<double>::quiet_NaN());
-        figures[9].push_back(c.reaches_command ? c.rise_time_s
-                                               : std::numeric_limits<double>::quiet_NaN());
-      }
-    }
-  }
+  const std::vector<BlockMoments> moments =
+      evaluate_samples(uncertainty, options, point, design, mc, r);
+  tally_samples(options, r);
   r.probability = clopper_pearson(r.passed, r.samples, mc.confidence);
   r.untrimmable_share = static_cast<double>(r.untrimmable) / r.samples;
   r.samples_for_reliability = zero_failure_samples(mc.reliability, mc.confidence);
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    if (k == 3 && !required[3]) continue;
-    if ((k == 4 || k == 5) && !required[5]) continue;
-    if (k >= 7 && !tracks) continue;
-    FigurePercentiles figure;
-    figure.name = names[k];
-    const std::vector<double> values =
-        percentiles(std::move(figures[k]),
-                    std::vector<double>(kPercentileLevels.begin(), kPercentileLevels.end()));
-    std::copy(values.begin(), values.end(), figure.values.begin());
-    r.percentiles.push_back(figure);
-  }
   r.worst_x = draw_sample(uncertainty, mc.seed, static_cast<std::uint64_t>(r.worst));
   r.worst_evaluation = r.evaluations[static_cast<std::size_t>(r.worst)];
   r.worst_failed = std::string(failed_requirement(r.worst_evaluation, options));
-
-  // Influence: the Pearson correlation of each coordinate with the margin over the trimmed
-  // samples, from the blocks' centred moments.
-  BlockMoments total;
-  total.mean_x.assign(p, 0.0);
-  total.sxx.assign(p, 0.0);
-  total.sxm.assign(p, 0.0);
-  for (const BlockMoments& b : moments) combine_moments(total, b);
-  const std::vector<double>& sxx = total.sxx;
-  const std::vector<double>& sxy = total.sxm;
-  const double smm = total.smm;
-  for (std::size_t k = 0; k < p; ++k) {
-    const double c = sxx[k] > 0.0 && smm > 0.0 ? sxy[k] / std::sqrt(sxx[k] * smm) : 0.0;
-    r.influence.push_back({static_cast<int>(k), c});
-  }
-  std::stable_sort(r.influence.begin(), r.influence.end(),
-                   [](const ParameterInfluence& a, const ParameterInfluence& b) {
-                     return std::abs(a.correlation) > std::abs(b.correlation);
-                   });
+  r.influence = rank_influence(moments, static_cast<std::size_t>(uncertainty.dimension()));
   r.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return r;
 }
