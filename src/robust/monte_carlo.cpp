@@ -17,7 +17,7 @@ namespace {
 constexpr int kProgressEvery = 256;
 // Samples per block of the influence statistics. Threads take whole blocks and the blocks
 // are combined in block order, so the sums do not depend on the thread count.
-constexpr int kBlock = 256;
+constexpr int kMomentBlock = 256;
 
 // Centred moments of the coordinates x and the margin m over the trimmed samples of a
 // block: n, the means, sum (x - mean_x)^2, sum (x - mean_x)(m - mean_m), sum (m - mean_m)^2.
@@ -83,8 +83,8 @@ void evaluate_range(const UncertaintyModel& uncertainty, const DesignOptions& op
   AircraftModel model = uncertainty.nominal();
   const std::size_t p = static_cast<std::size_t>(uncertainty.dimension());
   std::vector<double> x, margins;
-  x.reserve(p * kBlock);
-  margins.reserve(kBlock);
+  x.reserve(p * kMomentBlock);
+  margins.reserve(kMomentBlock);
   std::vector<double> sample(p);
   for (int i = begin; i < end; ++i) {
     draw_sample(uncertainty, seed, static_cast<std::uint64_t>(i), sample.data());
@@ -95,8 +95,8 @@ void evaluate_range(const UncertaintyModel& uncertainty, const DesignOptions& op
       x.insert(x.end(), sample.begin(), sample.end());
       margins.push_back(e.margin);
     }
-    if ((i + 1) % kBlock == 0 || i + 1 == end) {
-      moments[static_cast<std::size_t>(i / kBlock)] = block_moments(x, margins, p);
+    if ((i + 1) % kMomentBlock == 0 || i + 1 == end) {
+      moments[static_cast<std::size_t>(i / kMomentBlock)] = block_moments(x, margins, p);
       x.clear();
       margins.clear();
     }
@@ -111,7 +111,7 @@ std::vector<BlockMoments> evaluate_samples(const UncertaintyModel& uncertainty,
                                            const OperatingPoint& point, const DesignPoint& design,
                                            const MonteCarloOptions& mc, MonteCarloResult& r) {
   r.evaluations.resize(static_cast<std::size_t>(mc.samples));
-  const int blocks = (mc.samples + kBlock - 1) / kBlock;
+  const int blocks = (mc.samples + kMomentBlock - 1) / kMomentBlock;
   std::vector<BlockMoments> moments(static_cast<std::size_t>(blocks));
   std::atomic<int> done{0};
   const int jobs = std::min(mc.jobs, blocks);
@@ -123,9 +123,10 @@ std::vector<BlockMoments> evaluate_samples(const UncertaintyModel& uncertainty,
     // on (seed, i) only, so the blocks give exactly the one-thread result.
     std::vector<std::thread> workers;
     for (int j = 0; j < jobs; ++j) {
-      const int begin = static_cast<int>(static_cast<long long>(blocks) * j / jobs) * kBlock;
-      const int end = std::min(
-          mc.samples, static_cast<int>(static_cast<long long>(blocks) * (j + 1) / jobs) * kBlock);
+      const int begin = static_cast<int>(static_cast<long long>(blocks) * j / jobs) * kMomentBlock;
+      const int end =
+          std::min(mc.samples, static_cast<int>(static_cast<long long>(blocks) * (j + 1) / jobs) *
+                                   kMomentBlock);
       workers.emplace_back(evaluate_range, std::cref(uncertainty), std::cref(options),
                            std::cref(point), std::cref(design), mc.seed, begin, end,
                            std::ref(r.evaluations), std::ref(moments), std::ref(done),
