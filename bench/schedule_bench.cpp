@@ -1,11 +1,17 @@
 // Morphing schedule synthesis on the default problem's 9 x 5 envelope (40-80 m/s, 0-4000 m):
 // the grid designs by continuation, the Ceres fit and the verification at 17 x 9 points, with
 // and without the transition simulation; the same envelope with design.objective min_drag (as
-// problems/morphing_min_drag.yaml). One thread (the goal: under 2 s on one core).
+// problems/morphing_min_drag.yaml). One thread (the goal: under 2 s on one core). And what the
+// schedule command adds after it on the shipped problems/morphing_min_drag.yaml: the benefit
+// (the unmorphed aircraft's own gain design at every grid and verification point), with the
+// warm start from the scheduled gains (Arg 150) and with full designs everywhere (Arg 0).
 #include <benchmark/benchmark.h>
+
+#include <string>
 
 #include "morphfq/io/problem.hpp"
 #include "morphfq/schedule/schedule.hpp"
+#include "morphfq/schedule/schedule_benefit.hpp"
 
 namespace {
 
@@ -43,9 +49,33 @@ void BM_MinDragSchedule(benchmark::State& state) {
   run_schedule(state, true, morphfq::DesignObjective::min_drag);
 }
 
+void BM_ScheduleBenefit(benchmark::State& state) {
+  const morphfq::Problem problem =
+      morphfq::load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_min_drag.yaml");
+  const morphfq::AircraftModel model = morphfq::AircraftModel::from_problem(problem);
+  morphfq::ScheduleOptions options = morphfq::schedule_options_from_problem(problem);
+  options.transition.enabled = false;
+  const morphfq::ScheduleResult result = morphfq::synthesize_schedule(model, options);
+  morphfq::ScheduleBenefitOptions benefit_options;
+  benefit_options.warm_start_evaluations = static_cast<int>(state.range(0));
+  morphfq::ScheduleBenefit benefit;
+  for (auto _ : state) {
+    benefit = morphfq::schedule_benefit(model, options, result, benefit_options);
+    benchmark::DoNotOptimize(benefit.grid.points.data());
+  }
+  int unmorphed_level1 = 0;
+  for (const morphfq::MorphingBenefit& b : benefit.verification.points)
+    unmorphed_level1 += b.unmorphed_level1 ? 1 : 0;
+  state.counters["mean_drag_saving_pct"] = benefit.verification.mean_drag_saving_pct;
+  state.counters["unmorphed_level1_points"] = unmorphed_level1;
+  state.SetLabel("benefit at 45 grid + 153 verification points, warm start budget " +
+                 std::to_string(state.range(0)));
+}
+
 BENCHMARK(BM_DefaultSchedule)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DefaultScheduleWithoutTransition)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MinDragSchedule)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ScheduleBenefit)->Arg(150)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

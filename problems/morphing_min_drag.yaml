@@ -52,7 +52,7 @@ controller:
   actuator_time_constant_s: 0.05
   bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
     Kp: [0.0, 5.0]
-    Ki: [0.0, 12.0]
+    Ki: [0.0, 20.0]       # 12 held Ki at 28 of 45 grid points; 20 at 3 (problems/README.md)
     Kd: [0.0, 2.0]
     b: [0.0, 1.0]
     Tf_s: [0.0, 2.0]

@@ -89,8 +89,7 @@ std::string pinned_text(const ScheduleResult& r) {
                    : "gains at a bound of the search (the optimum may lie beyond): " + s;
 }
 
-void print_text(const ScheduleResult& r, const ScheduleOptions& o, const Problem& problem,
-                bool verbose, const SinglePointCheck& single) {
+void print_grid(const ScheduleResult& r, const ScheduleOptions& o, const Problem& problem) {
   std::cout << format(
       "Morphing schedule of %s over %.0f-%.0f m/s x %.0f-%.0f m (%d x %d grid, %s, smoothness "
       "%.3g)\n",
@@ -119,34 +118,33 @@ void print_text(const ScheduleResult& r, const ScheduleOptions& o, const Problem
                 << p.failed_requirement_text << "\n";
     }
   }
+}
 
-  if (!r.fit.ok) {
-    std::cout << "No schedule fit: " << r.fit.message << "\n";
-    return;
-  }
+void print_fit(const ScheduleFit& fit) {
   std::string terms;
-  for (const std::string& t : r.fit.terms) terms += (terms.empty() ? "" : ", ") + t;
+  for (const std::string& t : fit.terms) terms += (terms.empty() ? "" : ", ") + t;
   std::cout << format(
       "\nFitted schedule: degree-%d polynomials (terms %s) in v = (V - %.4g)/%.4g and "
       "h = (altitude - %.4g)/%.4g, fitted to %d Level-1 grid point%s\n",
-      r.fit.degree, terms.c_str(), r.fit.speed_offset_m_s, r.fit.speed_scale_m_s,
-      r.fit.altitude_offset_m, r.fit.altitude_scale_m, r.fit.points_used,
-      r.fit.points_used == 1 ? "" : "s");
-  TextTable fit({"quantity", "RMSE", "max residual", "at V (m/s)", "at h (m)"});
-  for (std::size_t k = 0; k < r.fit.surfaces.size(); ++k) {
-    fit.add_row({r.fit.quantities[k].name, format("%.4g", r.fit.surfaces[k].rmse),
-                 format("%.4g", r.fit.surfaces[k].max_residual),
-                 format("%.1f", r.fit.max_residual_speed_m_s[k]),
-                 format("%.0f", r.fit.max_residual_altitude_m[k])});
+      fit.degree, terms.c_str(), fit.speed_offset_m_s, fit.speed_scale_m_s, fit.altitude_offset_m,
+      fit.altitude_scale_m, fit.points_used, fit.points_used == 1 ? "" : "s");
+  TextTable table({"quantity", "RMSE", "max residual", "at V (m/s)", "at h (m)"});
+  for (std::size_t k = 0; k < fit.surfaces.size(); ++k) {
+    table.add_row({fit.quantities[k].name, format("%.4g", fit.surfaces[k].rmse),
+                   format("%.4g", fit.surfaces[k].max_residual),
+                   format("%.1f", fit.max_residual_speed_m_s[k]),
+                   format("%.0f", fit.max_residual_altitude_m[k])});
   }
-  fit.print(std::cout);
-  if (r.fit.form == ScheduleForm::bilinear) {
+  table.print(std::cout);
+  if (fit.form == ScheduleForm::bilinear) {
     std::cout
         << "The schedule flown and verified: the grid designs interpolated bilinearly in each cell "
-           "(envelope.schedule: bilinear); the polynomials above are for comparison\n";
+           "(envelope.schedule: bilinear; the table: schedule_table.csv); the polynomials above "
+           "are for comparison\n";
   }
+}
 
-  const Verification& v = r.verification;
+void print_verification(const Verification& v, bool verbose) {
   std::cout << format(
       "\nVerification of the fitted schedule at %zu point%s (each cell split %d x %d): %d below "
       "Level 1",
@@ -169,52 +167,66 @@ void print_text(const ScheduleResult& r, const ScheduleOptions& o, const Problem
       std::cout << "\n";
     }
   }
+}
 
-  const TransitionResult& t = r.transition;
-  if (o.transition.enabled) {
-    std::cout << "\nTransition: ";
-    if (!t.ran) {
-      std::cout << t.message << "\n";
-    } else {
-      std::cout
-          << format("%.1f -> %.1f m/s at %.0f m, ", t.speed_start_m_s, t.speed_end_m_s,
-                    t.altitude_m)
-          << format("%.2f m/s^2 speed ramp, morphing rate limit %.3g 1/s, %.0f s: ",
-                    o.transition.acceleration_m_s2, o.envelope.morphing_rate_limit_1_s,
-                    t.duration_s)
-          << to_string(t.status) << (t.diverged() ? " (" + t.message + ")" : "") << "\n"
-          << format("  max |alpha - alpha_trim(V)| %.3f deg (tolerance %.2f), max |q| %.3f deg/s, ",
-                    rad_to_deg(t.max_alpha_deviation_rad),
-                    rad_to_deg(o.transition.alpha_tolerance_rad), rad_to_deg(t.max_abs_q_rad_s))
-          << format("final speed error %.3f m/s (tolerance %.2f)\n", t.final_speed_error_m_s,
-                    o.transition.final_speed_tolerance_m_s)
-          << format("  max morphing rates: lambda %.3f 1/s, rho %.3f 1/s; ", t.max_lambda_rate_1_s,
-                    t.max_rho_rate_1_s)
-          << format("elevator saturated %.1f %%, throttle saturated %.1f %% of the samples: ",
-                    100.0 * t.elevator_saturated_fraction, 100.0 * t.throttle_saturated_fraction)
-          << (t.passed ? "passed" : "FAILED") << "\n";
-    }
+void print_transition(const TransitionResult& t, const ScheduleOptions& o) {
+  std::cout << "\nTransition: ";
+  if (!t.ran) {
+    std::cout << t.message << "\n";
+    return;
   }
-  if (single.ran) {
-    std::cout << "\nSingle-point check (" << format("%.2f s", single.time_s) << "):\n";
-    TextTable check({"V (m/s)", "h (m)", "grid lambda", "grid rho", "grid", "single lambda",
-                     "single rho", "single", "excess", "verdict"});
-    const char* unit = o.design.objective == DesignObjective::min_power ? " W" : " N";
-    const auto figure = [unit](bool feasible, double value) {
-      return feasible && std::isfinite(value) ? format("%.1f", value) + unit
-                                              : std::string("no Level 1");
-    };
-    for (const SinglePointComparison& c : single.points) {
-      check.add_row(
-          {format("%.1f", c.speed_m_s), format("%.0f", c.altitude_m), format("%.3f", c.grid.lambda),
-           format("%.3f", c.grid.rho), figure(c.grid_feasible, c.grid_objective),
-           format("%.3f", c.single.lambda), format("%.3f", c.single.rho),
-           figure(c.single_feasible, c.single_objective),
-           std::isfinite(c.excess_pct) ? format("%+.2f %%", c.excess_pct) : std::string("-"),
-           c.passed ? "ok" : "WORSE"});
-    }
-    check.print(std::cout);
+  std::cout
+      << format("%.1f -> %.1f m/s at %.0f m, ", t.speed_start_m_s, t.speed_end_m_s, t.altitude_m)
+      << format("%.2f m/s^2 speed ramp, morphing rate limit %.3g 1/s, %.0f s: ",
+                o.transition.acceleration_m_s2, o.envelope.morphing_rate_limit_1_s, t.duration_s)
+      << to_string(t.status) << (t.diverged() ? " (" + t.message + ")" : "") << "\n"
+      << format("  max |alpha - alpha_trim(V)| %.3f deg (tolerance %.2f), max |q| %.3f deg/s, ",
+                rad_to_deg(t.max_alpha_deviation_rad), rad_to_deg(o.transition.alpha_tolerance_rad),
+                rad_to_deg(t.max_abs_q_rad_s))
+      << format("final speed error %.3f m/s (tolerance %.2f)\n", t.final_speed_error_m_s,
+                o.transition.final_speed_tolerance_m_s)
+      << format("  max morphing rates: lambda %.3f 1/s, rho %.3f 1/s; ", t.max_lambda_rate_1_s,
+                t.max_rho_rate_1_s)
+      << format("elevator saturated %.1f %%, throttle saturated %.1f %% of the samples: ",
+                100.0 * t.elevator_saturated_fraction, 100.0 * t.throttle_saturated_fraction)
+      << (t.passed ? "passed" : "FAILED") << "\n";
+}
+
+void print_single_point_check(const SinglePointCheck& single, const ScheduleOptions& o) {
+  std::cout << "\nSingle-point check (" << format("%.2f s", single.time_s)
+            << "; single: the same margin reserve as the grid designs, reserve cost: against a "
+               "design without it):\n";
+  TextTable check({"V (m/s)", "h (m)", "grid lambda", "grid rho", "grid", "single lambda",
+                   "single rho", "single", "excess", "verdict", "reserve cost"});
+  const char* unit = o.design.objective == DesignObjective::min_power ? " W" : " N";
+  const auto figure = [unit](bool feasible, double value) {
+    return feasible && std::isfinite(value) ? format("%.1f", value) + unit
+                                            : std::string("no Level 1");
+  };
+  const auto percent = [](double value) {
+    return std::isfinite(value) ? format("%+.2f %%", value) : std::string("-");
+  };
+  for (const SinglePointComparison& c : single.points) {
+    check.add_row({format("%.1f", c.speed_m_s), format("%.0f", c.altitude_m),
+                   format("%.3f", c.grid.lambda), format("%.3f", c.grid.rho),
+                   figure(c.grid_feasible, c.grid_objective), format("%.3f", c.single.lambda),
+                   format("%.3f", c.single.rho), figure(c.single_feasible, c.single_objective),
+                   percent(c.excess_pct), c.passed ? "ok" : "WORSE", percent(c.reserve_cost_pct)});
   }
+  check.print(std::cout);
+}
+
+void print_text(const ScheduleResult& r, const ScheduleOptions& o, const Problem& problem,
+                bool verbose, const SinglePointCheck& single) {
+  print_grid(r, o, problem);
+  if (!r.fit.ok) {
+    std::cout << "No schedule fit: " << r.fit.message << "\n";
+    return;
+  }
+  print_fit(r.fit);
+  print_verification(r.verification, verbose);
+  if (o.transition.enabled) print_transition(r.transition, o);
+  if (single.ran) print_single_point_check(single, o);
   const bool passed = r.passed() && single.passed();
   std::cout << "\n"
             << (passed ? "Schedule holds Level 1 over the envelope: " : "Requirement not met: ")
@@ -222,12 +234,9 @@ void print_text(const ScheduleResult& r, const ScheduleOptions& o, const Problem
   if (single.ran) std::cout << "Single-point check: " << single.summary() << "\n";
 }
 
-int run(ScheduleCommand command) {
-  if (!command.common.out_dir) command.common.out_dir = "morphfq-schedule";
-  StageLog stages(command.common);
-  prepare_out(command.common);
-  const Problem problem = load_problem(command.common);
-  stages.done("loaded " + problem.source);
+// The problem's schedule options with the command line's grid, jobs, fit degree, refinement
+// and transition settings.
+ScheduleOptions command_options(const ScheduleCommand& command, const Problem& problem) {
   ScheduleOptions options = schedule_options_from_problem(problem);
   if (command.grid) {
     const auto [speeds, altitudes] = parse_grid(*command.grid);
@@ -254,6 +263,78 @@ int run(ScheduleCommand command) {
   options.continuation = !command.independent;
   options.transition.enabled = !command.no_transition;
   validate(options);
+  return options;
+}
+
+// schedule.csv, schedule_fit.csv, schedule_table.csv (bilinear), verification.csv,
+// transition.csv and schedule.mat; returns the written paths.
+std::vector<std::string> write_tables(const CommonOptions& common, const ScheduleResult& result,
+                                      const ScheduleBenefit& benefit) {
+  std::vector<std::string> written;
+  written.push_back(
+      write_output(common, "schedule.csv", schedule_points_csv(result, &benefit.grid)));
+  written.push_back(write_output(common, "schedule_fit.csv", schedule_fit_csv(result.fit)));
+  if (result.fit.ok && result.fit.form == ScheduleForm::bilinear) {
+    written.push_back(write_output(common, "schedule_table.csv", schedule_table_csv(result.fit)));
+  }
+  written.push_back(
+      write_output(common, "verification.csv", verification_csv(result, &benefit.verification)));
+  if (result.transition.ran) {
+    written.push_back(write_output(common, "transition.csv", transition_csv(result.transition)));
+  }
+  common.output->guard("schedule.mat");  // before the MAT writer renames it into place
+  write_schedule_mat(staged_path(common, "schedule.mat"), result);
+  written.push_back(common.output->adopt("schedule.mat"));
+  return written;
+}
+
+// schedule.png/svg, benefit.png/svg and transition.png/svg (needs gnuplot).
+std::vector<std::string> write_schedule_plots(const CommonOptions& common, const Problem& problem,
+                                              const ScheduleResult& result,
+                                              const ScheduleBenefit& benefit) {
+  std::vector<std::string> written;
+  const auto add = [&written](const std::vector<std::string>& files) {
+    written.insert(written.end(), files.begin(), files.end());
+  };
+  // The plot tables are the CSVs' data in gnuplot's layout: scratch, not report files.
+  const std::string grid =
+      write_plot_data(common, "schedule_grid.dat", schedule_grid_plot_data(result));
+  const std::string fit =
+      write_plot_data(common, "schedule_fit.dat", schedule_fit_plot_data(result));
+  const std::string verify =
+      write_plot_data(common, "schedule_verification.dat", schedule_verification_plot_data(result));
+  const std::string title =
+      problem.name +
+      ": morphing schedule over the envelope (lines: the schedule flown, points: grid designs)";
+  add(write_plots(common, schedule_gnuplot_script(result, grid, fit, verify, title), "schedule",
+                  1200, 900));
+  if (benefit.grid.comparable_points > 0) {
+    const std::string data =
+        write_plot_data(common, "benefit.dat", benefit_plot_data(benefit, result));
+    add(write_plots(common,
+                    benefit_gnuplot_script(data, problem.name + ": " + benefit.grid.note, result),
+                    "benefit", 1000, 600));
+  }
+  // A transition that could not start has no samples: nothing to plot.
+  if (result.transition.ran && result.transition.history.size() > 1) {
+    const std::string csv = staged_path(common, "transition.csv");
+    const std::string transition_title =
+        problem.name + format(": transition %.4g -> %.4g m/s at %.4g m along the schedule",
+                              result.transition.speed_start_m_s, result.transition.speed_end_m_s,
+                              result.transition.altitude_m);
+    add(write_plots(common, transition_gnuplot_script(result.transition, csv, transition_title),
+                    "transition", 1200, 900));
+  }
+  return written;
+}
+
+int run(ScheduleCommand command) {
+  if (!command.common.out_dir) command.common.out_dir = "morphfq-schedule";
+  StageLog stages(command.common);
+  prepare_out(command.common);
+  const Problem problem = load_problem(command.common);
+  stages.done("loaded " + problem.source);
+  ScheduleOptions options = command_options(command, problem);
 
   const AircraftModel model = AircraftModel::from_problem(problem);
   // design.robust: every grid point's search maximises the worst margin over the scenarios.
@@ -280,78 +361,29 @@ int run(ScheduleCommand command) {
     stages.done("checked the grid designs against single-point designs", single.time_s);
   const bool passed = result.passed() && single.passed();
 
-  std::vector<std::string> written;
   nlohmann::json report = schedule_json(result, options);
   report["benefit"] = schedule_benefit_json(benefit);
   report["single_point_check"] = single_point_check_json(single);
   report["passed"] = passed;
-  written.push_back(
-      write_output(command.common, "schedule.csv", schedule_points_csv(result, &benefit.grid)));
-  written.push_back(write_output(command.common, "schedule_fit.csv", schedule_fit_csv(result.fit)));
-  written.push_back(write_output(command.common, "verification.csv",
-                                 verification_csv(result, &benefit.verification)));
-  if (result.transition.ran) {
-    written.push_back(
-        write_output(command.common, "transition.csv", transition_csv(result.transition)));
-  }
-  command.common.output->guard("schedule.mat");  // before the MAT writer renames it into place
-  write_schedule_mat(staged_path(command.common, "schedule.mat"), result);
-  written.push_back(command.common.output->adopt("schedule.mat"));
-
+  std::vector<std::string> written = write_tables(command.common, result, benefit);
   std::string plot_note;
   if (gnuplot_available()) {
-    // The plot tables are the CSVs' data in gnuplot's layout: scratch, not report files.
-    const std::string grid =
-        write_plot_data(command.common, "schedule_grid.dat", schedule_grid_plot_data(result));
-    const std::string fit =
-        write_plot_data(command.common, "schedule_fit.dat", schedule_fit_plot_data(result));
-    const std::string verify = write_plot_data(command.common, "schedule_verification.dat",
-                                               schedule_verification_plot_data(result));
-    const std::string title =
-        problem.name +
-        ": morphing schedule over the envelope (lines: the schedule flown, points: grid designs)";
-    for (const std::string& f :
-         write_plots(command.common, schedule_gnuplot_script(result, grid, fit, verify, title),
-                     "schedule", 1200, 900)) {
+    for (const std::string& f : write_schedule_plots(command.common, problem, result, benefit))
       written.push_back(f);
-    }
-    if (benefit.grid.comparable_points > 0) {
-      const std::string data =
-          write_plot_data(command.common, "benefit.dat", benefit_plot_data(benefit, result));
-      const std::string title = problem.name + ": " + benefit.grid.note;
-      for (const std::string& f : write_plots(
-               command.common, benefit_gnuplot_script(data, title, result), "benefit", 1000, 600)) {
-        written.push_back(f);
-      }
-    }
-    // A transition that could not start has no samples: nothing to plot.
-    if (result.transition.ran && result.transition.history.size() > 1) {
-      const std::string csv = staged_path(command.common, "transition.csv");
-      const std::string transition_title =
-          problem.name + format(": transition %.4g -> %.4g m/s at %.4g m along the schedule",
-                                result.transition.speed_start_m_s, result.transition.speed_end_m_s,
-                                result.transition.altitude_m);
-      const std::string script =
-          transition_gnuplot_script(result.transition, csv, transition_title);
-      for (const std::string& f : write_plots(command.common, script, "transition", 1200, 900)) {
-        written.push_back(f);
-      }
-    }
   } else {
     plot_note =
         "gnuplot is not installed: wrote the tables only (apt-get install gnuplot-nox for the "
         "plots)";
   }
   written.push_back((std::filesystem::path(*command.common.out_dir) / "schedule.json").string());
-  nlohmann::json with_files = report;
-  with_files["files"] = written;
-  if (!plot_note.empty()) with_files["note"] = plot_note;
-  write_output(command.common, "schedule.json", with_files.dump(2) + "\n");
+  report["files"] = written;
+  if (!plot_note.empty()) report["note"] = plot_note;
+  write_output(command.common, "schedule.json", report.dump(2) + "\n");
   written = finish_out(command.common);
   stages.done("wrote the tables and plots");
 
   if (command.common.json) {
-    print_json(with_files);
+    print_json(report);
   } else if (!command.common.quiet) {
     print_text(result, options, problem, command.common.verbose, single);
     std::cout << "Benefit at the grid points: " << benefit.grid.note << "\n"

@@ -160,8 +160,10 @@ void write_mat_file(const std::string& path, const MatContents& contents) {
   }
 }
 
-MatContents schedule_mat_contents(const ScheduleResult& result) {
-  MatContents m;
+namespace {
+
+// The grid: axes, the designed quantities, verdicts and trims, each NV x NH.
+void mat_add_grid(MatContents& m, const ScheduleResult& result) {
   const std::size_t nv = result.speeds_m_s.size(), nh = result.altitudes_m.size();
   const auto grid = [&](const auto& value) {
     std::vector<double> data;
@@ -171,7 +173,6 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
   };
   m.add("speed_m_s", {nv, 1}, result.speeds_m_s);
   m.add("altitude_m", {nh, 1}, result.altitudes_m);
-
   std::vector<std::string> names = scheduled_names(result);
   if (names.empty()) names = {"lambda", "rho"};
   for (const std::string& q : names) {
@@ -189,7 +190,11 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
         grid([](const SchedulePoint& p) { return p.trimmed ? p.trim.elevator_rad : kNaN; }));
   m.add("trim_throttle", {nv, nh},
         grid([](const SchedulePoint& p) { return p.trimmed ? p.trim.throttle : kNaN; }));
+}
 
+// The open loop A, B and the closed-loop A at every grid point (4-D, NaN where untrimmed).
+void mat_add_state_space(MatContents& m, const ScheduleResult& result) {
+  const std::size_t nv = result.speeds_m_s.size(), nh = result.altitudes_m.size();
   m.add("A", {4, 4, nv, nh}, stack(result, 4, 4, open_loop_A));
   m.add("B", {4, 2, nv, nh}, stack(result, 4, 2, open_loop_B));
   m.add("states", std::vector<std::string>{"V", "alpha", "q", "theta"});
@@ -202,61 +207,87 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
     m.add("closed_loop_states", p.closed_loop_states);
     break;
   }
+}
 
-  const ScheduleFit& fit = result.fit;
-  if (fit.ok) {
-    const std::size_t nq = fit.surfaces.size(), nt = fit.terms.size();
-    Eigen::MatrixXd coefficients(nq, nt), bounds(nq, 2), errors(nq, 2);
-    for (std::size_t k = 0; k < nq; ++k) {
-      coefficients.row(k) = fit.surfaces[k].values.transpose();
-      bounds(k, 0) = fit.quantities[k].lower;
-      bounds(k, 1) = fit.quantities[k].upper;
-      errors(k, 0) = fit.surfaces[k].rmse;
-      errors(k, 1) = fit.surfaces[k].max_residual;
-    }
-    m.add("fit_quantities", names);
-    m.add("fit_terms", fit.terms);
-    m.add("fit_coefficients", coefficients);
-    m.add("fit_bounds", bounds);
-    m.add("fit_rmse_max_residual", errors);
-    m.add("fit_normalisation", {1, 4},
-          {fit.speed_offset_m_s, fit.speed_scale_m_s, fit.altitude_offset_m, fit.altitude_scale_m});
+// The polynomial fit, and for the bilinear form the table it interpolates.
+void mat_add_fit(MatContents& m, const ScheduleFit& fit) {
+  if (!fit.ok) return;
+  const std::size_t nq = fit.surfaces.size(), nt = fit.terms.size();
+  Eigen::MatrixXd coefficients(nq, nt), bounds(nq, 2), errors(nq, 2);
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < nq; ++k) {
+    names.push_back(fit.quantities[k].name);
+    coefficients.row(k) = fit.surfaces[k].values.transpose();
+    bounds(k, 0) = fit.quantities[k].lower;
+    bounds(k, 1) = fit.quantities[k].upper;
+    errors(k, 0) = fit.surfaces[k].rmse;
+    errors(k, 1) = fit.surfaces[k].max_residual;
   }
+  m.add("fit_quantities", names);
+  m.add("fit_terms", fit.terms);
+  m.add("fit_coefficients", coefficients);
+  m.add("fit_bounds", bounds);
+  m.add("fit_rmse_max_residual", errors);
+  m.add("fit_normalisation", {1, 4},
+        {fit.speed_offset_m_s, fit.speed_scale_m_s, fit.altitude_offset_m, fit.altitude_scale_m});
+  m.add("schedule_form", std::vector<std::string>{to_string(fit.form)});
+  if (fit.form != ScheduleForm::bilinear) return;
+  // schedule_table(q, i, j): quantity q (fit_quantities order) at speed i, altitude j; interp2
+  // over (schedule_table_speed_m_s, schedule_table_altitude_m), then clamped to fit_bounds.
+  const std::size_t nv = fit.grid_speeds_m_s.size(), nh = fit.grid_altitudes_m.size();
+  std::vector<double> table(nq * nv * nh);
+  for (std::size_t q = 0; q < nq; ++q) {
+    for (std::size_t g = 0; g < nv * nh; ++g) table[g * nq + q] = fit.table[q][g];
+  }
+  m.add("schedule_table", {nq, nv, nh}, std::move(table));
+  m.add("schedule_table_speed_m_s", {nv, 1}, fit.grid_speeds_m_s);
+  m.add("schedule_table_altitude_m", {nh, 1}, fit.grid_altitudes_m);
+}
 
-  const Verification& v = result.verification;
-  if (v.ran) {
-    const std::size_t n = v.points.size();
-    Eigen::MatrixXd table(n, 5);
-    for (std::size_t k = 0; k < n; ++k) {
-      const VerificationPoint& p = v.points[k];
-      table.row(k) << p.speed_m_s, p.altitude_m, static_cast<double>(p.level), p.margin,
-          p.feasible ? 1.0 : 0.0;
-    }
-    m.add("verification", table);
-    m.add("verification_columns",
-          std::vector<std::string>{"speed_m_s", "altitude_m", "level", "margin", "feasible"});
+void mat_add_verification(MatContents& m, const Verification& v) {
+  if (!v.ran) return;
+  const std::size_t n = v.points.size();
+  Eigen::MatrixXd table(n, 5);
+  for (std::size_t k = 0; k < n; ++k) {
+    const VerificationPoint& p = v.points[k];
+    table.row(k) << p.speed_m_s, p.altitude_m, static_cast<double>(p.level), p.margin,
+        p.feasible ? 1.0 : 0.0;
   }
+  m.add("verification", table);
+  m.add("verification_columns",
+        std::vector<std::string>{"speed_m_s", "altitude_m", "level", "margin", "feasible"});
+}
 
-  const TransitionResult& t = result.transition;
-  if (t.ran && t.history.size() > 0) {
-    const TransitionHistory& h = t.history;
-    std::vector<std::string> columns = {
-        "t_s",     "speed_ref_m_s",  "speed_m_s",     "alpha_rad",    "alpha_trim_rad",
-        "q_rad_s", "theta_rad",      "theta_ref_rad", "elevator_rad", "throttle",
-        "lambda",  "lambda_command", "rho",           "rho_command"};
-    const std::vector<const std::vector<double>*> series = {
-        &h.t,       &h.speed_ref_m_s,  &h.speed_m_s,     &h.alpha_rad,    &h.alpha_trim_rad,
-        &h.q_rad_s, &h.theta_rad,      &h.theta_ref_rad, &h.elevator_rad, &h.throttle,
-        &h.lambda,  &h.lambda_command, &h.rho,           &h.rho_command};
-    for (const std::string& g : t.gain_names) columns.push_back(g);
-    const std::size_t rows = h.size(), cols = columns.size();
-    std::vector<double> data;
-    data.reserve(rows * cols);
-    for (const std::vector<double>* s : series) data.insert(data.end(), s->begin(), s->end());
-    for (const std::vector<double>& g : h.gains) data.insert(data.end(), g.begin(), g.end());
-    m.add("transition", {rows, cols}, std::move(data));
-    m.add("transition_columns", columns);
-  }
+void mat_add_transition(MatContents& m, const TransitionResult& t) {
+  if (!t.ran || t.history.size() == 0) return;
+  const TransitionHistory& h = t.history;
+  std::vector<std::string> columns = {
+      "t_s",     "speed_ref_m_s",  "speed_m_s",     "alpha_rad",    "alpha_trim_rad",
+      "q_rad_s", "theta_rad",      "theta_ref_rad", "elevator_rad", "throttle",
+      "lambda",  "lambda_command", "rho",           "rho_command"};
+  const std::vector<const std::vector<double>*> series = {
+      &h.t,       &h.speed_ref_m_s,  &h.speed_m_s,     &h.alpha_rad,    &h.alpha_trim_rad,
+      &h.q_rad_s, &h.theta_rad,      &h.theta_ref_rad, &h.elevator_rad, &h.throttle,
+      &h.lambda,  &h.lambda_command, &h.rho,           &h.rho_command};
+  for (const std::string& g : t.gain_names) columns.push_back(g);
+  const std::size_t rows = h.size(), cols = columns.size();
+  std::vector<double> data;
+  data.reserve(rows * cols);
+  for (const std::vector<double>* s : series) data.insert(data.end(), s->begin(), s->end());
+  for (const std::vector<double>& g : h.gains) data.insert(data.end(), g.begin(), g.end());
+  m.add("transition", {rows, cols}, std::move(data));
+  m.add("transition_columns", columns);
+}
+
+}  // namespace
+
+MatContents schedule_mat_contents(const ScheduleResult& result) {
+  MatContents m;
+  mat_add_grid(m, result);
+  mat_add_state_space(m, result);
+  mat_add_fit(m, result.fit);
+  mat_add_verification(m, result.verification);
+  mat_add_transition(m, result.transition);
   return m;
 }
 

@@ -29,6 +29,7 @@ json pareto_json(const ParetoResult& result, const ParetoOptions& options,
                  const ControllerSpec& controller) {
   json front = json::array(), designs = json::array();
   for (const ParetoPoint& p : result.front) front.push_back(point_json(p, controller));
+  const bool trimmed = result.max_margin_design.evaluation.trimmed;
   for (const ParetoPoint& p : result.designs) {
     json d = point_json(p, controller);
     d["feasible"] = p.feasible;
@@ -37,7 +38,12 @@ json pareto_json(const ParetoResult& result, const ParetoOptions& options,
   }
   return {{"objective", to_string(options.objective)},
           {"points", options.points},
-          {"max_margin", result.max_margin},
+          // No trim, no margin: null with the reason, never the search's internal penalty.
+          {"max_margin", trimmed ? json(result.max_margin) : json(nullptr)},
+          {"max_margin_requirement",
+           trimmed ? json(nullptr) : json(result.max_margin_design.failed_requirement)},
+          {"max_margin_reason",
+           trimmed ? json(nullptr) : json(result.max_margin_design.failed_requirement_text)},
           {"evaluations", result.evaluations},
           {"time_s", result.time_s},
           {"front", front},

@@ -290,6 +290,23 @@ std::string schedule_fit_csv(const ScheduleFit& fit) {
   return out.str();
 }
 
+std::string schedule_table_csv(const ScheduleFit& fit) {
+  if (!fit.ok || fit.form != ScheduleForm::bilinear) return "";
+  std::ostringstream out;
+  out << "speed_m_s,altitude_m";
+  for (const ScheduledQuantity& q : fit.quantities) out << "," << q.name;
+  out << "\n";
+  const std::size_t nv = fit.grid_speeds_m_s.size();
+  for (std::size_t j = 0; j < fit.grid_altitudes_m.size(); ++j) {
+    for (std::size_t i = 0; i < nv; ++i) {
+      out << cell(fit.grid_speeds_m_s[i]) << "," << cell(fit.grid_altitudes_m[j]);
+      for (const std::vector<double>& z : fit.table) out << "," << cell(z[j * nv + i]);
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
 std::string verification_csv(const ScheduleResult& result, const EnvelopeBenefit* benefit) {
   const std::vector<std::string> gains = gain_names(result.fit);
   std::ostringstream out;
@@ -390,6 +407,25 @@ std::string schedule_verification_plot_data(const ScheduleResult& result) {
   return out.str();
 }
 
+namespace {
+
+// The margin panel's y range: every grid and verification margin and the Level-1 line at 0,
+// with a tenth of the span free below and above, so that the line is not the panel's edge.
+std::pair<double, double> margin_plot_range(const ScheduleResult& result) {
+  double low = 0.0, high = 0.0;
+  const auto include = [&](double m) {
+    if (!std::isfinite(m)) return;
+    low = std::min(low, m);
+    high = std::max(high, m);
+  };
+  for (const SchedulePoint& p : result.points) include(p.margin);
+  for (const VerificationPoint& p : result.verification.points) include(p.margin);
+  const double pad = high > low ? 0.1 * (high - low) : 0.1;
+  return {low - pad, high + pad};
+}
+
+}  // namespace
+
 std::string schedule_gnuplot_script(const ScheduleResult& result, const std::string& grid_path,
                                     const std::string& fit_path,
                                     const std::string& verification_path,
@@ -450,7 +486,9 @@ std::string schedule_gnuplot_script(const ScheduleResult& result, const std::str
   }
   // Margin: verification curves at the verification altitudes, grid designs as points.
   const std::size_t margin_column = names.size() + 2;
-  s << "set autoscale y\nset ylabel 'Level-1 margin'\nplot 0 with lines lc rgb 'black' dt 2 title "
+  const auto [margin_low, margin_high] = margin_plot_range(result);
+  s << "set yrange [" << margin_low << ":" << margin_high << "]\n"
+    << "set ylabel 'Level-1 margin'\nplot 0 with lines lc rgb 'black' dt 2 title "
        "'Level-1 boundary'";
   for (std::size_t j = 0; j < nh; ++j) {
     s << ", \\\n     '" << grid_path << "' index " << j << " using 1:" << margin_column

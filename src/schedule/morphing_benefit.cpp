@@ -14,26 +14,44 @@ double saving_pct(double unmorphed, double morphed) {
   return 100.0 * (unmorphed - morphed) / unmorphed;
 }
 
+// The unmorphed aircraft's own gain design at lambda = rho = 0: the local search from the
+// warm start when it finds a Level-1 design, else the full search.
+DesignResult unmorphed_design(const AircraftModel& model, const OperatingPoint& point,
+                              const DesignOptions& design,
+                              const std::optional<UnmorphedWarmStart>& warm_start) {
+  DesignOptions own = design;
+  own.fix_morphing = true;
+  own.fix_gains = false;
+  own.initial.reset();
+  own.anchor.reset();
+  own.anchor_weight = 0.0;
+  OperatingPoint unmorphed_point = point;
+  unmorphed_point.lambda = 0.0;
+  unmorphed_point.rho = 0.0;
+  if (warm_start) {
+    DesignOptions local = own;
+    local.initial = DesignPoint{0.0, 0.0, warm_start->gains};
+    local.algorithm = "none";
+    if (local.local == "none") local.local = "LN_COBYLA";
+    local.max_evaluations = warm_start->evaluations;
+    DesignResult r = design_controller(model, unmorphed_point, local);
+    if (r.feasible) return r;
+  }
+  return design_controller(model, unmorphed_point, own);
+}
+
 }  // namespace
 
 MorphingBenefit morphing_benefit(const AircraftModel& model, const OperatingPoint& point,
-                                 double lambda, double rho, const DesignOptions& design) {
+                                 double lambda, double rho, const DesignOptions& design,
+                                 const std::optional<UnmorphedWarmStart>& warm_start) {
   MorphingBenefit b;
   b.speed_m_s = point.speed_m_s;
   b.altitude_m = point.altitude_m;
   b.morphed = trim_performance(model, point, lambda, rho);
   b.unmorphed = trim_performance(model, point, 0.0, 0.0);
   if (b.unmorphed.trimmed) {
-    DesignOptions own = design;
-    own.fix_morphing = true;
-    own.fix_gains = false;
-    own.initial.reset();
-    own.anchor.reset();
-    own.anchor_weight = 0.0;
-    OperatingPoint unmorphed_point = point;
-    unmorphed_point.lambda = 0.0;
-    unmorphed_point.rho = 0.0;
-    const DesignResult r = design_controller(model, unmorphed_point, own);
+    const DesignResult r = unmorphed_design(model, point, design, warm_start);
     b.unmorphed_level1 = r.feasible;
     b.unmorphed_margin = r.margin;
   }
@@ -63,7 +81,9 @@ EnvelopeBenefit summarise_benefit(std::vector<MorphingBenefit> points) {
   }
   e.morphing_helps = e.max_drag_saving_pct > kNoBenefitPct;
   char line[200];
-  if (e.comparable_points == 0) {
+  if (e.points.empty()) {
+    std::snprintf(line, sizeof line, "no points to compare (no schedule to fly there)");
+  } else if (e.comparable_points == 0) {
     std::snprintf(line, sizeof line, "no point trims both morphed and unmorphed: no comparison");
   } else if (!e.morphing_helps) {
     std::snprintf(line, sizeof line,

@@ -201,18 +201,68 @@ DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions
   return gains;
 }
 
+// A second continuation start for min_drag / min_power, tried when the first ends without a
+// Level-1 design: the margin is flat in some gains (Ki), so the gains stage can carry a gain
+// from the neighbour to where it no longer keeps the margin here. First the gains of the most
+// margin at the warm start's shape (a local max_margin search with the morphing fixed), then
+// the least-drag shape again from them.
+DesignResult restart_with_new_gains(const AircraftModel& model, const OperatingPoint& point,
+                                    const DesignOptions& continuation, int& evaluations) {
+  OperatingPoint shape = point;
+  shape.lambda = continuation.initial->lambda;
+  shape.rho = continuation.initial->rho;
+  DesignOptions g = continuation;
+  g.objective = DesignObjective::max_margin;
+  g.fix_morphing = true;
+  const DesignResult gains = design_controller(model, shape, g);
+  evaluations += gains.optimizer.evaluations;
+  DesignOptions again = continuation;
+  again.initial = gains.design;
+  DesignResult result = design_controller(model, point, again);
+  evaluations += result.optimizer.evaluations;
+  return result;
+}
+
+// The continuation's start from the designed neighbours: the warm start (the neighbour design
+// that does best here; ties: the first, lower speed) and the smoothness anchor with its weight.
+struct ContinuationStart {
+  DesignPoint initial, anchor;
+  double anchor_weight = 0.0;
+};
+
+ContinuationStart continuation_start(const AircraftModel& model, const ScheduleOptions& o,
+                                     const DesignOptions& d, const OperatingPoint& point,
+                                     const std::vector<const SchedulePoint*>& usable) {
+  ContinuationStart start{usable.front()->design, usable.front()->design, 0.0};
+  double best = std::numeric_limits<double>::infinity();
+  for (const SchedulePoint* n : usable) {
+    const double value = evaluate_candidate(model, d, point, n->design).penalised;
+    if (value < best) {
+      best = value;
+      start.initial = n->design;
+    }
+  }
+  // Smoothness: w * sum_n ||u - u_n||^2 = (w * count) * ||u - mean||^2 + constant (u are the
+  // normalised design variables, an affine map of the values, so the mean carries over).
+  if (usable.size() > 1) {
+    for (const ScheduledQuantity& q : scheduled_quantities(o)) {
+      double sum = 0.0;
+      for (const SchedulePoint* n : usable) sum += scheduled_value(n->design, q.name);
+      scheduled_value(start.anchor, q.name) = sum / static_cast<double>(usable.size());
+    }
+  }
+  start.anchor_weight = o.envelope.smoothness_weight * static_cast<double>(usable.size());
+  return start;
+}
+
 // Designs one grid point. `neighbours` are the already designed lower-speed and
 // lower-altitude neighbours (continuation); empty: from scratch.
 SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOptions& o, int i,
                                 int j, double speed_m_s, double altitude_m,
                                 const std::vector<const SchedulePoint*>& neighbours) {
-  // The performance designs keep the reserve on the trim travel too: the least-drag shape
-  // often trims at the elevator limit (large span at low speed), and the schedule between two
-  // such designs would need a little more elevator than either.
-  AircraftModel model = aircraft;
-  if (performance_objective(o.design.objective)) {
-    model.limits.elevator_limit_rad *= 1.0 - o.envelope.margin_reserve;
-  }
+  GridDesignSetup setup = grid_design_setup(aircraft, o, speed_m_s);
+  const AircraftModel& model = setup.model;
+  DesignOptions& d = setup.options;
   SchedulePoint s;
   s.speed_index = i;
   s.altitude_index = j;
@@ -220,11 +270,7 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
   s.altitude_m = altitude_m;
   const OperatingPoint point = schedule_operating_point(o, speed_m_s, altitude_m);
   s.density_kg_m3 = point.density_kg_m3;
-  DesignOptions d = schedule_point_options(o, speed_m_s);
   s.category = d.requirements.category;
-  // The performance designs keep the margin reserve above the floor (the verification judges
-  // the schedule against required_margin alone).
-  if (performance_objective(d.objective)) d.required_margin += o.envelope.margin_reserve;
 
   std::vector<const SchedulePoint*> usable;
   for (const SchedulePoint* n : neighbours) {
@@ -245,27 +291,7 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
     return s;
   }
 
-  // Warm start: the neighbour design that does best here (ties: the first, lower speed).
-  DesignPoint initial = usable.front()->design;
-  double best = std::numeric_limits<double>::infinity();
-  for (const SchedulePoint* n : usable) {
-    const double value = evaluate_candidate(model, d, point, n->design).penalised;
-    if (value < best) {
-      best = value;
-      initial = n->design;
-    }
-  }
-  // Smoothness: w * sum_n ||u - u_n||^2 = (w * count) * ||u - mean||^2 + constant (u are the
-  // normalised design variables, an affine map of the values, so the mean carries over).
-  DesignPoint anchor = usable.front()->design;
-  if (usable.size() > 1) {
-    for (const ScheduledQuantity& q : scheduled_quantities(o)) {
-      double sum = 0.0;
-      for (const SchedulePoint* n : usable) sum += scheduled_value(n->design, q.name);
-      scheduled_value(anchor, q.name) = sum / static_cast<double>(usable.size());
-    }
-  }
-  const double anchor_weight = o.envelope.smoothness_weight * static_cast<double>(usable.size());
+  const auto [initial, anchor, anchor_weight] = continuation_start(model, o, d, point, usable);
   const bool performance = performance_objective(o.design.objective);
   d.initial = initial;
   // A performance objective sets the morphing state: a smoothness anchor on it would hold the
@@ -281,6 +307,11 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
   s.start = "continuation";
   DesignResult result = design_controller(model, point, d);
   s.evaluations = result.optimizer.evaluations;
+  if (!result.feasible && performance) {
+    DesignResult restarted = restart_with_new_gains(model, point, d, s.evaluations);
+    if (better(restarted, result)) result = std::move(restarted);
+    s.start = "continuation+gains";
+  }
   if (!result.feasible) {
     d.algorithm = global_algorithm(o.design);
     d.max_evaluations = o.first_point_evaluations;
@@ -457,6 +488,19 @@ DesignOptions schedule_point_options(const ScheduleOptions& o, double speed_m_s)
   return d;
 }
 
+GridDesignSetup grid_design_setup(const AircraftModel& model, const ScheduleOptions& o,
+                                  double speed_m_s) {
+  GridDesignSetup setup{model, schedule_point_options(o, speed_m_s)};
+  if (!performance_objective(o.design.objective)) return setup;
+  // The margin above the floor: the verification judges the schedule against required_margin
+  // alone. The reserve on the trim travel: the least-drag shape often trims near the elevator
+  // limit (large span at low speed), and the schedule between two such designs would need a
+  // little more elevator than either.
+  setup.options.required_margin += o.envelope.margin_reserve;
+  setup.model.limits.elevator_limit_rad *= 1.0 - o.envelope.margin_reserve;
+  return setup;
+}
+
 std::vector<std::string> pinned_gains(const DesignPoint& design, const ScheduleOptions& o) {
   std::vector<std::string> pinned;
   if (o.design.fix_gains) return pinned;
@@ -510,11 +554,17 @@ ScheduleOptions schedule_options_from_problem(const Problem& problem) {
   return o;
 }
 
-void validate(const ScheduleOptions& o) {
-  const auto fail = [](const std::string& field, double value, const std::string& rule) {
-    throw InputError(field + ": " + rule + " (got " + format("%.6g", value) + ")");
-  };
-  const EnvelopeSpec& e = o.envelope;
+namespace {
+
+// The rule a field breaks: InputError naming the field, the value and the rule.
+[[noreturn]] void fail_schedule_field(const std::string& field, double value,
+                                      const std::string& rule) {
+  throw InputError(field + ": " + rule + " (got " + format("%.6g", value) + ")");
+}
+
+// Every envelope.* field.
+void validate_envelope(const EnvelopeSpec& e) {
+  const auto fail = fail_schedule_field;
   if (!(e.speed_min_m_s > 0.0) || !std::isfinite(e.speed_min_m_s)) {
     fail("envelope.speed_range_m_s lower", e.speed_min_m_s, "must be a finite speed > 0");
   }
@@ -548,29 +598,11 @@ void validate(const ScheduleOptions& o) {
       !(*e.approach_speed_m_s > 0.0 && std::isfinite(*e.approach_speed_m_s))) {
     fail("envelope.approach_speed_m_s", *e.approach_speed_m_s, "must be a finite speed > 0");
   }
-  if (!std::isfinite(o.flight_path_rad) || std::abs(o.flight_path_rad) >= 0.5 * kPi) {
-    fail("flight_condition.flight_path", o.flight_path_rad,
-         "must be a finite angle within (-90, 90) deg");
-  }
-  if (!(o.lambda >= 0.0 && o.lambda <= 1.0))
-    fail("flight_condition.lambda", o.lambda, "must lie in [0, 1]");
-  if (!(o.rho >= 0.0 && o.rho <= 1.0)) fail("flight_condition.rho", o.rho, "must lie in [0, 1]");
-  validate(o.design);
-  if (o.first_point_evaluations < 1) {
-    fail("schedule.first_point_evaluations", o.first_point_evaluations, "must be >= 1");
-  }
-  if (o.continuation_evaluations < 1) {
-    fail("schedule.continuation_evaluations", o.continuation_evaluations, "must be >= 1");
-  }
-  if (o.threads < 1 || o.threads > kMaxThreads)
-    fail("schedule.threads (--jobs)", o.threads, "must lie in [1, 256]");
-  if (o.fit_degree < 0 || o.fit_degree > kMaxFitDegree)
-    fail("schedule.fit_degree", o.fit_degree, "must lie in [0, 6]");
-  if (o.verification_refinement < 1 || o.verification_refinement > kMaxRefinement) {
-    fail("schedule.verification_refinement", o.verification_refinement, "must lie in [1, 20]");
-  }
-  const TransitionOptions& t = o.transition;
-  if (!t.enabled) return;
+}
+
+// Every transition.* field (only checked when the transition is flown).
+void validate_transition(const TransitionOptions& t, const EnvelopeSpec& e) {
+  const auto fail = fail_schedule_field;
   if (t.altitude_m && !within(*t.altitude_m, e.altitude_min_m, e.altitude_max_m)) {
     fail("transition.altitude_m", *t.altitude_m,
          "must lie in the envelope's altitude range " +
@@ -622,6 +654,35 @@ void validate(const ScheduleOptions& o) {
     fail("transition.final_speed_tolerance_m_s", t.final_speed_tolerance_m_s,
          "must be a finite number > 0");
   }
+}
+
+}  // namespace
+
+void validate(const ScheduleOptions& o) {
+  const auto fail = fail_schedule_field;
+  validate_envelope(o.envelope);
+  if (!std::isfinite(o.flight_path_rad) || std::abs(o.flight_path_rad) >= 0.5 * kPi) {
+    fail("flight_condition.flight_path", o.flight_path_rad,
+         "must be a finite angle within (-90, 90) deg");
+  }
+  if (!(o.lambda >= 0.0 && o.lambda <= 1.0))
+    fail("flight_condition.lambda", o.lambda, "must lie in [0, 1]");
+  if (!(o.rho >= 0.0 && o.rho <= 1.0)) fail("flight_condition.rho", o.rho, "must lie in [0, 1]");
+  validate(o.design);
+  if (o.first_point_evaluations < 1) {
+    fail("schedule.first_point_evaluations", o.first_point_evaluations, "must be >= 1");
+  }
+  if (o.continuation_evaluations < 1) {
+    fail("schedule.continuation_evaluations", o.continuation_evaluations, "must be >= 1");
+  }
+  if (o.threads < 1 || o.threads > kMaxThreads)
+    fail("schedule.threads (--jobs)", o.threads, "must lie in [1, 256]");
+  if (o.fit_degree < 0 || o.fit_degree > kMaxFitDegree)
+    fail("schedule.fit_degree", o.fit_degree, "must lie in [0, 6]");
+  if (o.verification_refinement < 1 || o.verification_refinement > kMaxRefinement) {
+    fail("schedule.verification_refinement", o.verification_refinement, "must lie in [1, 20]");
+  }
+  if (o.transition.enabled) validate_transition(o.transition, o.envelope);
 }
 
 std::vector<SchedulePoint> design_schedule_grid(const AircraftModel& model,

@@ -30,8 +30,11 @@ MorphingBenefit benefit_at(const AircraftModel& model, const ScheduleOptions& o,
   d.requirements.category =
       envelope_category(o.envelope, o.design.requirements.category, speed_m_s);
   d.max_evaluations = bo.unmorphed_design_evaluations;
+  std::optional<UnmorphedWarmStart> start;
+  if (bo.warm_start_evaluations > 0)
+    start = UnmorphedWarmStart{scheduled.gains, bo.warm_start_evaluations};
   return morphing_benefit(model, condition(o, speed_m_s, altitude_m), scheduled.lambda,
-                          scheduled.rho, d);
+                          scheduled.rho, d, start);
 }
 
 json figure(bool available, double value) { return available ? json(value) : json(nullptr); }

@@ -10,6 +10,9 @@
 #include "morphfq/core/error.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/io/problem.hpp"
+#include "morphfq/report/pareto_report.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace morphfq {
 namespace {
@@ -39,6 +42,26 @@ TEST(Pareto, NonDominatedKeepsExactlyTheHandPickedFront) {
   EXPECT_FALSE(designs[0].dominated);
   EXPECT_FALSE(designs[4].dominated);  // infeasible points are not judged
   EXPECT_TRUE(designs[6].dominated);
+}
+
+// 29.9 m/s at 2000 m (problems/seed_condition.yaml): level flight needs CL about 1.59 > CLmax
+// 1.2 at every morphing state, so nothing trims and there is no margin to report.
+TEST(Pareto, NoTrimMeansNullMarginWithTheReason) {
+  Problem p = default_problem();
+  p.flight_condition.speed_m_s = 29.9;
+  p.flight_condition.altitude_m = 2000.0;
+  const AircraftModel model = AircraftModel::from_problem(p);
+  DesignOptions options = design_options_from_problem(p);
+  options.max_evaluations = 200;
+  ParetoOptions po;
+  po.points = 3;
+  const ParetoResult r = pareto_front(model, make_operating_point(p.flight_condition), options, po);
+  EXPECT_FALSE(r.ok());
+  const nlohmann::json j = pareto_json(r, po, options.controller);
+  EXPECT_TRUE(j.at("max_margin").is_null()) << j.at("max_margin");
+  EXPECT_EQ(j.at("max_margin_requirement"), "trim");
+  EXPECT_FALSE(j.at("max_margin_reason").get<std::string>().empty());
+  EXPECT_TRUE(j.at("front").empty());
 }
 
 struct SlowFlight {

@@ -3,6 +3,7 @@
 // transition plot's morphing panel; a ratio that morphs gets no such label.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "morphfq/report/schedule_report.hpp"
@@ -78,6 +79,27 @@ TEST(SchedulePlot, SaysNothingMorphsOnTheRatioThatStaysOverTheGrid) {
 TEST(SchedulePlot, SaysNothingMorphsForLambdaWhenItSpreadsLessThanATenthOfAPercent) {
   const std::string script = schedule_gnuplot_script(schedule(0.1, 0.1009), "g", "f", "v", "S");
   EXPECT_TRUE(contains(script, "nothing morphs: {/Symbol l} = 0.100 everywhere")) << script;
+}
+
+// The margin panel leaves room below the Level-1 line (margin 0) and above the largest margin:
+// grid margins 0.13 and 0.40, a verification margin 0.25, so the span [0, 0.40] padded by a
+// tenth of it, 0.04, on each side.
+TEST(SchedulePlot, MarginPanelLeavesRoomBelowTheLevel1Line) {
+  ScheduleResult r = schedule(0.1, 0.6);
+  r.points[0].margin = 0.13;
+  r.points[1].margin = 0.40;
+  VerificationPoint v;
+  v.margin = 0.25;
+  r.verification.points.push_back(v);
+  const std::string script = schedule_gnuplot_script(r, "g", "f", "v", "S");
+  const std::string::size_type panel = script.find("set ylabel 'Level-1 margin'");
+  ASSERT_NE(panel, std::string::npos) << script;
+  const std::string::size_type range = script.rfind("set yrange [", panel);
+  ASSERT_NE(range, std::string::npos) << script;
+  double low = 0.0, high = 0.0;
+  ASSERT_EQ(std::sscanf(script.c_str() + range, "set yrange [%lf:%lf]", &low, &high), 2);
+  EXPECT_NEAR(low, -0.04, 1e-9);
+  EXPECT_NEAR(high, 0.44, 1e-9);
 }
 
 }  // namespace

@@ -1,16 +1,21 @@
 // The drag-optimal schedule of the shipped problem problems/morphing_min_drag.yaml: its grid
 // designs against independent single-point designs and a brute-force trim-drag scan, and its
 // verification against a fresh `morphfq analyze` of the scheduled design at an off-grid point.
+#include "morphfq/io/mat_export.hpp"
 #include "morphfq/io/problem.hpp"
+#include "morphfq/report/schedule_report.hpp"
 #include "morphfq/schedule/schedule.hpp"
 #include "morphfq/schedule/single_point_check.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -91,8 +96,56 @@ TEST(DragSchedule, EveryGridDesignKeepsTheRequiredMarginAndTheCheckPasses) {
       EXPECT_NEAR(c.excess_pct,
                   100.0 * (c.grid_objective - c.single_objective) / c.single_objective, 1e-9);
     }
+    // The reserved design keeps required_margin + margin_reserve.
+    if (c.single_feasible) {
+      EXPECT_GE(c.single_margin,
+                s.options.design.required_margin + s.options.envelope.margin_reserve - 1e-9);
+    }
+    // Without the reserve the search can only do better (to its tolerance).
+    if (c.unreserved_feasible) {
+      EXPECT_GE(c.reserve_cost_pct, -check.tolerance_pct);
+    }
   }
   EXPECT_TRUE(s.result.verification.passed()) << s.result.summary();
+}
+
+// problems/morphing_constant_power_min_power.yaml: the one-degree-of-freedom PID cannot keep the
+// margin reserve at the least-power shape at 40 m/s, 0 m. The check compares the grid design
+// with an independent design under the same reserve (it must pass) and reports what the
+// reserve costs against a design without it; the cause is confirmed here by hand: the largest
+// margin at the unreserved shape (a max_margin design of the gains alone) is below
+// required_margin + reserve.
+TEST(MinPowerSchedule, SinglePointCheckComparesLikeWithLikeAndReportsTheReserveCost) {
+  const Problem problem = load_problem(std::string(MORPHFQ_SOURCE_DIR) +
+                                       "/problems/morphing_constant_power_min_power.yaml");
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  ScheduleOptions options = schedule_options_from_problem(problem);
+  options.transition.enabled = false;
+  ASSERT_EQ(options.design.objective, DesignObjective::min_power);
+  const ScheduleResult result = synthesize_schedule(model, options);
+  EXPECT_TRUE(result.verification.passed()) << result.summary();
+  const SinglePointCheck check = check_single_point(model, options, result);
+  EXPECT_TRUE(check.passed()) << check.summary();
+  const SinglePointComparison& slow = check.points.front();  // 40 m/s, 0 m
+  ASSERT_EQ(slow.speed_m_s, 40.0);
+  ASSERT_EQ(slow.altitude_m, 0.0);
+  ASSERT_TRUE(slow.unreserved_feasible);
+  EXPECT_GT(slow.unreserved.lambda, slow.grid.lambda + 0.1);
+  EXPECT_NEAR(slow.reserve_cost_pct,
+              100.0 * (slow.grid_objective / slow.unreserved_objective - 1.0), 1e-9);
+  EXPECT_GT(slow.reserve_cost_pct, check.tolerance_pct);
+  EXPECT_LT(slow.unreserved_margin,
+            options.design.required_margin + options.envelope.margin_reserve);
+
+  OperatingPoint shape = schedule_operating_point(options, 40.0, 0.0);
+  shape.lambda = slow.unreserved.lambda;
+  shape.rho = slow.unreserved.rho;
+  DesignOptions gains = schedule_point_options(options, 40.0);
+  gains.objective = DesignObjective::max_margin;
+  gains.fix_morphing = true;
+  const DesignResult best = design_controller(model, shape, gains);
+  EXPECT_LT(best.margin, options.design.required_margin + options.envelope.margin_reserve)
+      << "lambda " << shape.lambda;
 }
 
 // The verification's verdict at an off-grid point against `morphfq analyze` of the scheduled
@@ -158,6 +211,79 @@ TEST(DragSchedule, VerificationAgreesWithAFreshAnalyzeOffGrid) {
   for (double t : terms) {
     EXPECT_GE(t, off->margin - 1e-6);
     EXPECT_GE(t, s.options.design.required_margin);
+  }
+}
+
+// A reader of the written bilinear table (schedule_table.csv, and schedule_table in
+// schedule.mat) who interpolates it in the cell holding an off-grid point and clamps to the
+// bounds gets the schedule the verification flew there.
+double interpolate_by_hand(const std::vector<double>& speeds, const std::vector<double>& altitudes,
+                           const std::function<double(std::size_t, std::size_t)>& z, double v,
+                           double h) {
+  std::size_t i = 0, j = 0;
+  while (i + 2 < speeds.size() && v > speeds[i + 1]) ++i;
+  while (j + 2 < altitudes.size() && h > altitudes[j + 1]) ++j;
+  const double s = (v - speeds[i]) / (speeds[i + 1] - speeds[i]);
+  const double r = (h - altitudes[j]) / (altitudes[j + 1] - altitudes[j]);
+  return (1 - s) * (1 - r) * z(i, j) + s * (1 - r) * z(i + 1, j) + (1 - s) * r * z(i, j + 1) +
+         s * r * z(i + 1, j + 1);
+}
+
+TEST(BilinearSchedule, TheWrittenTableReproducesTheScheduleOffGrid) {
+  const DragSchedule& s = drag_schedule();
+  ASSERT_EQ(s.result.fit.form, ScheduleForm::bilinear);
+  const VerificationPoint* off = nullptr;
+  for (const VerificationPoint& p : s.result.verification.points) {
+    if (!p.on_grid && p.speed_m_s > 40.0 && p.speed_m_s < 50.0 && p.altitude_m > 0.0) {
+      off = &p;
+      break;
+    }
+  }
+  ASSERT_NE(off, nullptr);
+  // The CSV: header speed_m_s,altitude_m,<quantities>, one row per node.
+  std::istringstream csv(schedule_table_csv(s.result.fit));
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  std::vector<std::string> columns;
+  for (std::istringstream header(line); std::getline(header, line, ',');) columns.push_back(line);
+  ASSERT_EQ(columns.size(), 2 + s.result.fit.quantities.size());
+  std::vector<std::vector<double>> rows;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    for (std::istringstream cells(line); std::getline(cells, line, ',');)
+      row.push_back(std::stod(line));
+    rows.push_back(row);
+  }
+  std::vector<double> speeds, altitudes;
+  for (const std::vector<double>& row : rows) {
+    if (std::find(speeds.begin(), speeds.end(), row[0]) == speeds.end()) speeds.push_back(row[0]);
+    if (std::find(altitudes.begin(), altitudes.end(), row[1]) == altitudes.end())
+      altitudes.push_back(row[1]);
+  }
+  ASSERT_EQ(rows.size(), speeds.size() * altitudes.size());
+  // The MAT variable: schedule_table(q, i, j), column-major.
+  const MatContents mat = schedule_mat_contents(s.result);
+  const MatArray* table = nullptr;
+  for (const MatArray& a : mat.arrays) {
+    if (a.name == "schedule_table") table = &a;
+  }
+  ASSERT_NE(table, nullptr);
+  const std::size_t nq = s.result.fit.quantities.size(), nv = speeds.size();
+  ASSERT_EQ(table->dims, (std::vector<std::size_t>{nq, nv, altitudes.size()}));
+  for (std::size_t q = 0; q < nq; ++q) {
+    const ScheduledQuantity& quantity = s.result.fit.quantities[q];
+    ASSERT_EQ(columns[2 + q], quantity.name);
+    const double flown = scheduled_value(off->scheduled, quantity.name);
+    const double from_csv = interpolate_by_hand(
+        speeds, altitudes, [&](std::size_t i, std::size_t j) { return rows[j * nv + i][2 + q]; },
+        off->speed_m_s, off->altitude_m);
+    const double from_mat = interpolate_by_hand(
+        speeds, altitudes,
+        [&](std::size_t i, std::size_t j) { return table->data[q + nq * (i + nv * j)]; },
+        off->speed_m_s, off->altitude_m);
+    EXPECT_NEAR(std::clamp(from_csv, quantity.lower, quantity.upper), flown, 1e-8) << quantity.name;
+    EXPECT_NEAR(std::clamp(from_mat, quantity.lower, quantity.upper), flown, 1e-12)
+        << quantity.name;
   }
 }
 

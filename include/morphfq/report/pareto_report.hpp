@@ -10,7 +10,9 @@ namespace morphfq {
 
 /// {"objective", "points", "max_margin", "evaluations", "time_s", "front": [{"required_margin",
 /// "margin", "limiting", "lambda", "rho", "gains", "drag_N", "power_W", "objective"}],
-/// "designs": [... the same with "feasible", "dominated"]}.
+/// "designs": [... the same with "feasible", "dominated"], "max_margin_requirement",
+/// "max_margin_reason"}; max_margin is null when the max_margin design does not trim, and the
+/// two reasons (the failed requirement, e.g. "trim", and its text) are null when it does.
 nlohmann::json pareto_json(const ParetoResult& result, const ParetoOptions& options,
                            const ControllerSpec& controller);
 

@@ -29,6 +29,12 @@ std::string schedule_points_csv(const ScheduleResult& result,
 /// max_residual_altitude_m,<one column per term>.
 std::string schedule_fit_csv(const ScheduleFit& fit);
 
+/// The bilinear schedule's table (envelope.schedule: bilinear): one row per grid node,
+/// speed_m_s,altitude_m,<one column per scheduled quantity>, speeds fastest. Bilinear
+/// interpolation of these values within each grid cell, then clamping to the quantity's bounds
+/// (schedule_fit.csv lower, upper), is the schedule flown. Empty for the polynomial form.
+std::string schedule_table_csv(const ScheduleFit& fit);
+
 /// One row per verification point: speed_m_s,altitude_m,on_grid,category,feasible,level,
 /// margin,clamped,requirement,lambda,rho,<gains>.
 /// With `benefit` (one entry per verification point), the benefit columns follow.

@@ -1,6 +1,7 @@
 #pragma once
 // What morphing buys over the envelope: the scheduled aircraft's trim drag, L/D, power and
 // throttle against the unmorphed aircraft (lambda = rho = 0) flying with its own Level-1 gains.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,11 +24,21 @@ struct MorphingBenefit {
   bool comparable = false;
 };
 
+/// A cheap start for the unmorphed aircraft's gain design: a local search (design.local) from
+/// `gains` with this budget; only when it ends without a Level-1 design does the full search
+/// (design.algorithm, design.max_evaluations) run.
+struct UnmorphedWarmStart {
+  Gains gains;
+  int evaluations = 150;  ///< >= 1
+};
+
 /// The benefit at `point` of flying (lambda, rho) instead of the unmorphed shape. `design`
 /// gives the requirements and search settings of the unmorphed aircraft's gain design
-/// (its morphing is fixed at 0, 0; its budget is kept).
+/// (its morphing is fixed at 0, 0; its budget is kept). The drag, power and throttle figures
+/// depend on the trims only; the gain design decides unmorphed_level1 and unmorphed_margin.
 MorphingBenefit morphing_benefit(const AircraftModel& model, const OperatingPoint& point,
-                                 double lambda, double rho, const DesignOptions& design);
+                                 double lambda, double rho, const DesignOptions& design,
+                                 const std::optional<UnmorphedWarmStart>& warm_start = {});
 
 /// The envelope summary of a set of conditions.
 struct EnvelopeBenefit {

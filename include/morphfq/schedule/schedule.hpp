@@ -97,6 +97,17 @@ OperatingPoint schedule_operating_point(const ScheduleOptions& options, double s
 /// The design options at a speed: the envelope region's category, no warm start, no anchor.
 DesignOptions schedule_point_options(const ScheduleOptions& options, double speed_m_s);
 
+/// What a grid point's search works with: the aircraft and schedule_point_options, and for
+/// min_drag / min_power the margin reserve r = envelope.margin_reserve (design margin >=
+/// required_margin + r, trim within (1 - r) of the elevator limit). The single-point check
+/// designs its independent points with the same, so that it compares like with like.
+struct GridDesignSetup {
+  AircraftModel model;
+  DesignOptions options;
+};
+GridDesignSetup grid_design_setup(const AircraftModel& model, const ScheduleOptions& options,
+                                  double speed_m_s);
+
 /// One designed grid point.
 struct SchedulePoint {
   int speed_index = 0, altitude_index = 0;

@@ -15,6 +15,10 @@ struct ScheduleBenefitOptions {
   /// Budget of the unmorphed aircraft's own gain design at each point (lambda = rho = 0, the
   /// region's category, the schedule's design options otherwise). >= 1.
   int unmorphed_design_evaluations = 600;
+  /// Budget of the local search from the point's scheduled gains that runs first (at grid
+  /// points of unmorphed shape those gains are Level 1 already); the full design above runs
+  /// only where it ends without a Level-1 design. 0: the full design everywhere.
+  int warm_start_evaluations = 150;
 };
 
 struct ScheduleBenefit {
