@@ -424,6 +424,33 @@ std::pair<double, double> margin_plot_range(const ScheduleResult& result) {
   return {low - pad, high + pad};
 }
 
+// The margin panel: verification curves at the verification altitudes, grid designs as
+// points (their margin in column `margin_column` of the grid data), the Level-1 line at 0.
+std::string margin_panel_script(const ScheduleResult& result, const std::string& grid_path,
+                                const std::string& verification_path, std::size_t margin_column) {
+  std::ostringstream s;
+  const auto [margin_low, margin_high] = margin_plot_range(result);
+  s << "set yrange [" << margin_low << ":" << margin_high << "]\n"
+    << "set ylabel 'Level-1 margin'\nplot 0 with lines lc rgb 'black' dt 2 title "
+       "'Level-1 boundary'";
+  for (std::size_t j = 0; j < result.altitudes_m.size(); ++j) {
+    s << ", \\\n     '" << grid_path << "' index " << j << " using 1:" << margin_column
+      << " with points pt 7 ps 0.8 lc rgb '" << kColours[j % kColourCount] << "' title 'design "
+      << result.altitudes_m[j] << " m'";
+  }
+  if (result.verification.ran && !result.verification.points.empty()) {
+    int blocks = 1;
+    for (std::size_t k = 1; k < result.verification.points.size(); ++k) {
+      if (result.verification.points[k].altitude_m != result.verification.points[k - 1].altitude_m)
+        ++blocks;
+    }
+    s << ", \\\n     for [k=0:" << blocks - 1 << "] '" << verification_path
+      << "' index k using 1:2 with lines lw 1 lc rgb '#555555' title (k == 0 ? 'fitted schedule, "
+         "verified on the fine grid' : '')";
+  }
+  return s.str();
+}
+
 }  // namespace
 
 std::string schedule_gnuplot_script(const ScheduleResult& result, const std::string& grid_path,
@@ -484,27 +511,7 @@ std::string schedule_gnuplot_script(const ScheduleResult& result, const std::str
     s << "\n";
     if (constant) s << "unset label 1\n";
   }
-  // Margin: verification curves at the verification altitudes, grid designs as points.
-  const std::size_t margin_column = names.size() + 2;
-  const auto [margin_low, margin_high] = margin_plot_range(result);
-  s << "set yrange [" << margin_low << ":" << margin_high << "]\n"
-    << "set ylabel 'Level-1 margin'\nplot 0 with lines lc rgb 'black' dt 2 title "
-       "'Level-1 boundary'";
-  for (std::size_t j = 0; j < nh; ++j) {
-    s << ", \\\n     '" << grid_path << "' index " << j << " using 1:" << margin_column
-      << " with points pt 7 ps 0.8 lc rgb '" << kColours[j % kColourCount] << "' title 'design "
-      << result.altitudes_m[j] << " m'";
-  }
-  if (result.verification.ran && !result.verification.points.empty()) {
-    int blocks = 1;
-    for (std::size_t k = 1; k < result.verification.points.size(); ++k) {
-      if (result.verification.points[k].altitude_m != result.verification.points[k - 1].altitude_m)
-        ++blocks;
-    }
-    s << ", \\\n     for [k=0:" << blocks - 1 << "] '" << verification_path
-      << "' index k using 1:2 with lines lw 1 lc rgb '#555555' title (k == 0 ? 'fitted schedule, "
-         "verified on the fine grid' : '')";
-  }
+  s << margin_panel_script(result, grid_path, verification_path, names.size() + 2);
   s << "\nunset multiplot\n";
   return s.str();
 }
