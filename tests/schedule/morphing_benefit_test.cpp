@@ -71,6 +71,28 @@ TEST(MorphingBenefit, SavingIsTheDragDifferenceOverTheUnmorphedDrag) {
   EXPECT_GE(b.unmorphed_margin, 0.0);
 }
 
+// The warm start (schedule_benefit's cheap path) changes the cost, not the answer: from gains
+// that are not Level 1 at lambda = rho = 0 (no feedback: the open-loop phugoid damping is below
+// 0.04) a 1-evaluation local search cannot succeed, so the full design runs and gives the same
+// verdict as without a warm start; the savings depend on the trims alone.
+TEST(MorphingBenefit, WarmStartThatFailsFallsBackToTheFullDesign) {
+  const SlowFlight f;
+  const DesignOptions options = design_options_from_problem(f.problem);
+  OperatingPoint unmorphed = f.point;
+  unmorphed.lambda = unmorphed.rho = 0.0;
+  const CandidateEvaluation none =
+      evaluate_candidate(f.model, options, unmorphed, DesignPoint{0.0, 0.0, Gains{}});
+  ASSERT_TRUE(none.trimmed);
+  ASSERT_FALSE(none.level1 && none.stable && none.loop_margins_met);
+  const MorphingBenefit full = morphing_benefit(f.model, f.point, 0.75, 0.0, options);
+  const MorphingBenefit warm =
+      morphing_benefit(f.model, f.point, 0.75, 0.0, options, UnmorphedWarmStart{Gains{}, 1});
+  EXPECT_TRUE(full.unmorphed_level1);
+  EXPECT_EQ(warm.unmorphed_level1, full.unmorphed_level1);
+  EXPECT_DOUBLE_EQ(warm.drag_saving_pct, full.drag_saving_pct);
+  EXPECT_DOUBLE_EQ(warm.power_saving_pct, full.power_saving_pct);
+}
+
 TEST(MorphingBenefit, EnvelopeSummaryAveragesComparablePointsOnly) {
   std::vector<MorphingBenefit> points(3);
   points[0].comparable = true;
