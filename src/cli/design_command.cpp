@@ -66,8 +66,8 @@ void print_findings(const std::string& message) {
   }
 }
 
-void print_summary(const Problem& problem, const DesignResult& r, const DesignOptions& options,
-                   const nlohmann::json& report, const ValidationResult* validation) {
+// The first lines: the flight condition and the verdict.
+void print_verdict(const Problem& problem, const DesignResult& r, const DesignOptions& options) {
   const OperatingPoint& p = r.open_loop.point;
   std::cout << format("MorphFQ design: %s at %.1f m/s, %.0f m, category %s, class %s\n",
                       problem.name.c_str(), p.speed_m_s, p.altitude_m,
@@ -85,37 +85,45 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
   } else {
     std::cout << "  " << r.message << "\n";
   }
-  if (r.open_loop.ok()) {
-    std::cout << "\n";
-    const FlyingQualities& o = r.open_loop.qualities;
-    const FlyingQualities& c = r.closed_loop.qualities;
-    TextTable table({"", "open loop", "closed loop", "Level-1 requirement"});
-    table.add_row({"phugoid", mode_cell(r.open_loop.modes.phugoid),
-                   mode_cell(r.closed_loop.modes.phugoid), ""});
-    table.add_row({"short period", mode_cell(r.open_loop.modes.short_period),
-                   mode_cell(r.closed_loop.modes.short_period), ""});
-    const auto open_checks = o.checks();
-    const auto closed_checks = c.checks();
-    for (int i = 0; i < 4; ++i) {
-      if (!closed_checks[i]->required) continue;
-      table.add_row({std::string(closed_checks[i]->name),
-                     format("%.4g (L%d, %+.2f)", open_checks[i]->value, open_checks[i]->level,
-                            open_checks[i]->margin),
-                     format("%.4g (L%d, %+.2f)", closed_checks[i]->value, closed_checks[i]->level,
-                            closed_checks[i]->margin),
-                     closed_checks[i]->requirement()});
-    }
-    table.add_row({"level", level_name(o.level), level_name(c.level), ""});
-    table.add_row({"gain margin", "-", format("%.1f dB", r.closed_loop.margins.gain_margin_db),
-                   options.require_loop_margins
-                       ? format("|GM| >= %.0f dB (MIL-F-9490D)", options.min_gain_margin_db)
-                       : ""});
-    table.add_row({"phase margin", "-", format("%.1f deg", r.closed_loop.margins.phase_margin_deg),
-                   options.require_loop_margins
-                       ? format("|PM| >= %.0f deg (MIL-F-9490D)", options.min_phase_margin_deg)
-                       : ""});
-    table.print(std::cout);
+}
+
+// Open and closed loop side by side: the modes, each required check, the level and the loop
+// margins (only when the design point trims).
+void print_qualities_table(const DesignResult& r, const DesignOptions& options) {
+  if (!r.open_loop.ok()) return;
+  std::cout << "\n";
+  const FlyingQualities& o = r.open_loop.qualities;
+  const FlyingQualities& c = r.closed_loop.qualities;
+  TextTable table({"", "open loop", "closed loop", "Level-1 requirement"});
+  table.add_row({"phugoid", mode_cell(r.open_loop.modes.phugoid),
+                 mode_cell(r.closed_loop.modes.phugoid), ""});
+  table.add_row({"short period", mode_cell(r.open_loop.modes.short_period),
+                 mode_cell(r.closed_loop.modes.short_period), ""});
+  const auto open_checks = o.checks();
+  const auto closed_checks = c.checks();
+  for (int i = 0; i < 4; ++i) {
+    if (!closed_checks[i]->required) continue;
+    table.add_row({std::string(closed_checks[i]->name),
+                   format("%.4g (L%d, %+.2f)", open_checks[i]->value, open_checks[i]->level,
+                          open_checks[i]->margin),
+                   format("%.4g (L%d, %+.2f)", closed_checks[i]->value, closed_checks[i]->level,
+                          closed_checks[i]->margin),
+                   closed_checks[i]->requirement()});
   }
+  table.add_row({"level", level_name(o.level), level_name(c.level), ""});
+  table.add_row({"gain margin", "-", format("%.1f dB", r.closed_loop.margins.gain_margin_db),
+                 options.require_loop_margins
+                     ? format("|GM| >= %.0f dB (MIL-F-9490D)", options.min_gain_margin_db)
+                     : ""});
+  table.add_row({"phase margin", "-", format("%.1f deg", r.closed_loop.margins.phase_margin_deg),
+                 options.require_loop_margins
+                     ? format("|PM| >= %.0f deg (MIL-F-9490D)", options.min_phase_margin_deg)
+                     : ""});
+  table.print(std::cout);
+}
+
+// The design (morphing state and the law's gains), its trim, its margin and the search.
+void print_design_and_trim(const DesignResult& r, const DesignOptions& options) {
   const Gains& g = r.design.gains;
   std::cout << format("\nDesign: lambda %.4f, rho %.4f", r.design.lambda, r.design.rho);
   for (const GainInfo& gain : kGainTable) {
@@ -136,6 +144,11 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
             << format("Search: %s + %s, %d evaluations, %.3f s: %s\n",
                       r.optimizer.algorithm.c_str(), r.optimizer.local.c_str(),
                       r.optimizer.evaluations, r.optimizer.time_s, r.optimizer.result_text.c_str());
+}
+
+// The command step: the exact linear figures and, when validated, the sampled, limited ones.
+void print_command_steps(const DesignResult& r, const DesignOptions& options,
+                         const ValidationResult* validation) {
   if (r.open_loop.ok() && options.controller.structure == ControllerStructure::pitch_attitude_pid) {
     const CommandResponse& c = r.closed_loop.command;
     const CommandResponseRequirement& q = options.requirements.command_response;
@@ -168,19 +181,31 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
                 << "\n";
     }
   }
-  if (!r.feasible) {
-    if (r.optimizer.evaluations >= options.max_evaluations) {
-      std::cout << format(
-          "No Level-1 design found: the evaluation budget (%d) ran out first, so a "
-          "Level-1 point may still exist (raise --max-evals)\n",
-          options.max_evaluations);
-    } else {
-      std::cout << "No Level-1 design inside the bounds: the best design is "
-                << level_name(r.best_level) << "\n";
-    }
-    std::cout << "Failed requirement " << r.failed_requirement << ": " << r.failed_requirement_text
-              << "\n";
+}
+
+// Why no Level-1 design was found: the budget ran out, or none exists inside the bounds.
+void print_infeasible(const DesignResult& r, const DesignOptions& options) {
+  if (r.feasible) return;
+  if (r.optimizer.evaluations >= options.max_evaluations) {
+    std::cout << format(
+        "No Level-1 design found: the evaluation budget (%d) ran out first, so a "
+        "Level-1 point may still exist (raise --max-evals)\n",
+        options.max_evaluations);
+  } else {
+    std::cout << "No Level-1 design inside the bounds: the best design is "
+              << level_name(r.best_level) << "\n";
   }
+  std::cout << "Failed requirement " << r.failed_requirement << ": " << r.failed_requirement_text
+            << "\n";
+}
+
+void print_summary(const Problem& problem, const DesignResult& r, const DesignOptions& options,
+                   const nlohmann::json& report, const ValidationResult* validation) {
+  print_verdict(problem, r, options);
+  print_qualities_table(r, options);
+  print_design_and_trim(r, options);
+  print_command_steps(r, options, validation);
+  print_infeasible(r, options);
   print_command_response(std::cout, report);
   if (validation) {
     const ValidationResult& v = *validation;
@@ -195,12 +220,8 @@ void print_summary(const Problem& problem, const DesignResult& r, const DesignOp
   }
 }
 
-int run(DesignCommand command, bool default_job) {
-  if (command.report && !command.common.out_dir) command.common.out_dir = "morphfq-report";
-  StageLog stages(command.common);
-  prepare_out(command.common);
-  Problem problem = load_problem(command.common);
-  stages.done("loaded " + problem.source);
+// The command line's search options applied to the problem's design section, each checked.
+void apply_design_options(const DesignCommand& command, Problem& problem) {
   if (command.objective)
     problem.design.objective = design_objective_from_string(*command.objective);
   if (command.algorithm) problem.design.algorithm = *command.algorithm;
@@ -234,6 +255,15 @@ int run(DesignCommand command, bool default_job) {
     problem.design.fix_morphing = true;
   }
   if (command.fix_gains) problem.design.fix_gains = true;
+}
+
+int run(DesignCommand command, bool default_job) {
+  if (command.report && !command.common.out_dir) command.common.out_dir = "morphfq-report";
+  StageLog stages(command.common);
+  prepare_out(command.common);
+  Problem problem = load_problem(command.common);
+  stages.done("loaded " + problem.source);
+  apply_design_options(command, problem);
 
   DesignRun run = run_design(problem, !command.no_validation);
   const DesignOptions& options = run.options;

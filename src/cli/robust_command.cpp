@@ -66,9 +66,9 @@ std::string design_text(const DesignPoint& d, const ControllerSpec& c) {
   return s;
 }
 
-int run(RobustCommand c) {
-  prepare_out(c.common);
-  Problem problem = load_problem(c.common);
+// The command line's samples, seed and scenarios applied to the problem, every option checked
+// at the boundary; returns the worker threads.
+int apply_robust_options(const RobustCommand& c, Problem& problem) {
   if (c.samples) {
     if (*c.samples < 1)
       throw InputError("option --samples: must be >= 1 (got " + std::to_string(*c.samples) + ")");
@@ -95,200 +95,279 @@ int run(RobustCommand c) {
   if (!c.gains && (c.lambda || c.rho)) {
     throw InputError("--lambda and --rho give a design together with --gains");
   }
+  return jobs;
+}
 
+// The design to clear and where it came from.
+struct ClearedDesign {
+  DesignPoint point;
+  std::string source;                          ///< "design file F", "command line", "... design"
+  std::optional<RobustDesignResult> designed;  ///< when it was designed first (design.robust)
+};
+
+// The design from a file (whose control law replaces the options'), from the command line, or
+// designed first over the scenario set of design.robust.
+ClearedDesign cleared_design(const RobustCommand& c, const Problem& problem,
+                             const UncertaintyModel& uncertainty, const OperatingPoint& point,
+                             DesignOptions& options) {
+  ClearedDesign d;
+  if (c.design_file) {
+    const DesignFile file = read_design_file(*c.design_file, problem.controller);
+    d.point = file.point;
+    options.controller = file.controller;
+    d.source = "design file " + *c.design_file;
+  } else if (c.gains) {
+    d.point = {problem.flight_condition.lambda, problem.flight_condition.rho,
+               problem.controller.gains};
+    if (c.lambda) d.point.lambda = checked_option("--lambda", *c.lambda, 0.0, 1.0);
+    if (c.rho) d.point.rho = checked_option("--rho", *c.rho, 0.0, 1.0);
+    d.point.gains = parse_gains(*c.gains, d.point.gains);
+    d.source = "command line";
+  } else {
+    d.designed =
+        design_robust(uncertainty, point, options, problem.robust_design, problem.uncertainty.seed);
+    d.point = d.designed->design.design;
+    d.source = problem.robust_design.scenarios == ScenarioSet::none
+                   ? std::string("nominal design")
+                   : "robust design over " + std::to_string(d.designed->scenarios) + " " +
+                         to_string(problem.robust_design.scenarios) +
+                         " scenarios (k = " + format("%g", problem.robust_design.k) + ")";
+  }
+  return d;
+}
+
+// Everything the command finds about one design over the uncertain aircraft.
+struct Clearance {
+  MonteCarloOptions mc_options;
+  MonteCarloResult mc;
+  CandidateEvaluation nominal;
+  SensitivityResult sensitivity;
+  std::optional<WorstCaseResult> worst;  ///< with --worst-case
+  double worst_k = 0.0;                  ///< the worst-case radius, sigma (0 without the search)
+};
+
+// The Monte Carlo clearance, the nominal evaluation, the margin sensitivity and (with
+// --worst-case) the worst-case search started from the Monte Carlo worst sample.
+Clearance clear_design(const RobustCommand& c, const Problem& problem, int jobs,
+                       const AircraftModel& model, const UncertaintyModel& uncertainty,
+                       const DesignOptions& options, const OperatingPoint& point,
+                       const DesignPoint& design) {
+  Clearance r;
+  r.mc_options.samples = problem.uncertainty.samples;
+  r.mc_options.seed = problem.uncertainty.seed;
+  r.mc_options.jobs = jobs;
+  r.mc_options.reliability = c.reliability;
+  Progress progress("Monte Carlo", r.mc_options.samples, c.common.quiet || c.common.json);
+  r.mc_options.progress = [&progress](int done) { progress.update(done); };
+  r.mc = run_monte_carlo(uncertainty, options, point, design, r.mc_options);
+  r.mc_options.progress = nullptr;  // it refers to this function's progress bar
+  progress.finish();
+  r.nominal = evaluate_candidate(model, options, point, design);
+  r.sensitivity = margin_sensitivity(uncertainty, options, point, design, {});
+  r.worst_k = c.k.value_or(0.0);
+  if (c.worst_case) {
+    // Default radius: 3 sigma, or more so that the Monte Carlo worst sample lies inside.
+    if (!c.k) r.worst_k = std::max(kDefaultWorstCaseK, normal_radius(uncertainty, r.mc.worst_x));
+    WorstCaseOptions w;
+    w.k = r.worst_k;
+    w.starts.push_back(r.mc.worst_x);
+    r.worst = find_worst_case(uncertainty, options, point, design, w);
+  }
+  return r;
+}
+
+nlohmann::json robust_report(const Problem& problem, const ClearedDesign& d,
+                             const DesignOptions& options, const UncertaintyModel& uncertainty,
+                             const Clearance& r) {
+  nlohmann::json report;
+  report["problem"] = problem.name;
+  report["design"] = {{"lambda", d.point.lambda},
+                      {"rho", d.point.rho},
+                      {"gains", gains_json(d.point.gains, options.controller)},
+                      {"source", d.source}};
+  report["nominal"] = {{"margin", clearance_margin(r.nominal)},
+                       {"feasible", r.nominal.feasible},
+                       {"failed_requirement", std::string(failed_requirement(r.nominal, options))}};
+  if (d.designed) report["robust_design"] = robust_design_json(*d.designed);
+  report["uncertainty"] = uncertainty_json(uncertainty);
+  report["monte_carlo"] = monte_carlo_json(r.mc, uncertainty, r.mc_options.seed);
+  report["sensitivity"] = {{"method", "central finite differences in standard coordinates"},
+                           {"parameters", sensitivity_json(r.sensitivity, uncertainty, options)}};
+  if (r.worst)
+    report["worst_case"] = worst_case_json(*r.worst, uncertainty, options, r.worst_k,
+                                           clearance_margin(r.mc.worst_evaluation));
+  return report;
+}
+
+// The files written and, without gnuplot, the note saying why the plots are missing.
+struct RobustFiles {
+  std::vector<std::string> written;
+  std::string plot_note;
+};
+
+// robust_samples.dat, the margin histogram and the scatter over the two most influential
+// parameters, and robust.json, moved in as one set; the report gets the list of files.
+RobustFiles write_robust_files(const CommonOptions& common, const Problem& problem,
+                               const DesignOptions& options, const UncertaintyModel& uncertainty,
+                               const Clearance& r, nlohmann::json& report) {
+  RobustFiles files;
+  const MonteCarloResult& mc = r.mc;
+  const int a = mc.influence.size() > 0 ? mc.influence[0].parameter : -1;
+  const int b = mc.influence.size() > 1 ? mc.influence[1].parameter : -1;
+  write_output(common, "robust_samples.dat",
+               robust_samples_data(mc, uncertainty, r.mc_options.seed, a, b));
+  if (gnuplot_available()) {
+    const std::string absolute = staged_path(common, "robust_samples.dat");
+    const std::string title = format("%s: %d samples, P(Level 1) = %.4f", problem.name.c_str(),
+                                     mc.samples, mc.probability.estimate);
+    write_plots(common, robust_histogram_script(absolute, title, options), "robust_margins", 1000,
+                900);
+    if (a >= 0 && b >= 0) {
+      write_plots(common,
+                  robust_scatter_script(absolute, title,
+                                        uncertainty.parameters()[static_cast<std::size_t>(a)].name,
+                                        uncertainty.parameters()[static_cast<std::size_t>(b)].name),
+                  "robust_scatter", 900, 700);
+    }
+  } else {
+    files.plot_note =
+        "gnuplot is not installed: wrote the data only (apt-get install gnuplot-nox for the "
+        "plots)";
+  }
+  write_output(common, "robust.json", report.dump(2) + "\n");
+  files.written = finish_out(common);
+  report["files"] = files.written;
+  return files;
+}
+
+// The text header: flight condition, design, nominal margin, robust design and uncertainty.
+void print_robust_header(const Problem& problem, const OperatingPoint& point,
+                         const DesignOptions& options, const UncertaintyModel& uncertainty,
+                         const ClearedDesign& d, const Clearance& r) {
+  std::cout << format("MorphFQ robust: %s at %.1f m/s, %.0f m, category %s\n", problem.name.c_str(),
+                      point.speed_m_s, point.altitude_m,
+                      to_string(options.requirements.category).c_str());
+  std::cout << "  design (" << d.source << "): " << design_text(d.point, options.controller)
+            << "\n";
+  std::cout << format(
+      "  nominal margin %+.3f (%s)\n", clearance_margin(r.nominal),
+      r.nominal.feasible
+          ? "every requirement met"
+          : ("fails " + std::string(failed_requirement(r.nominal, options))).c_str());
+  if (d.designed && d.designed->set != ScenarioSet::none) {
+    std::cout << format("  robust design: worst-scenario margin %+.3f (scenario %d of %d)\n",
+                        d.designed->worst_margin, d.designed->worst_scenario,
+                        d.designed->scenarios);
+  }
+  int fitted = 0;
+  for (const UncertainParameter& p : uncertainty.parameters())
+    fitted += p.name.find(':') != std::string::npos;
+  std::cout << format(
+      "  uncertainty: %d parameters (%d fitted coefficients, k = %g; %d fixed-data "
+      "quantities)\n\n",
+      uncertainty.dimension(), fitted, problem.uncertainty.fit_scale,
+      uncertainty.dimension() - fitted);
+}
+
+// The Monte Carlo part: probability and its interval, failures per requirement, percentiles.
+void print_monte_carlo_text(const Clearance& r, const DesignOptions& options) {
+  const MonteCarloResult& mc = r.mc;
+  std::cout << format("Monte Carlo: %d samples, seed %u, %d job(s), %.3f s\n", mc.samples,
+                      r.mc_options.seed, r.mc_options.jobs, mc.time_s);
+  std::cout << format(
+      "  P(Level 1, every requirement) = %.4f, 95 %% interval [%.4f, %.4f] (Clopper-Pearson); "
+      "one-sided 95 %% lower bound %.4f\n",
+      mc.probability.estimate, mc.probability.lower, mc.probability.upper,
+      mc.probability.one_sided_lower);
+  std::cout << format("  flying qualities Level 1: %.4f; untrimmable: %.4f\n",
+                      static_cast<double>(mc.level1) / mc.samples, mc.untrimmable_share);
+  std::cout << format(
+      "  samples to show %.4g reliability at 95 %% confidence with no failure: %d\n",
+      mc.reliability, mc.samples_for_reliability);
+  TextTable failures({"requirement", "failed samples"});
+  failures.add_row({"trim", std::to_string(mc.untrimmable)});
+  const auto required = required_requirements(options);
+  for (std::size_t k = 0; k < mc.failures.size(); ++k) {
+    if (required[k])
+      failures.add_row({std::string(kRequirementNames[k]), std::to_string(mc.failures[k])});
+  }
+  failures.print(std::cout);
+  TextTable percentiles({"figure", "p1", "p5", "p50", "p95", "p99"});
+  for (const FigurePercentiles& p : mc.percentiles) {
+    std::vector<std::string> row{p.name};
+    // One resolution per figure, so that a column reads evenly: dampings and margins to
+    // 0.001, CAP (g^-1 s^-2) and wn (rad/s) to 0.01, dB and degrees to 0.1.
+    const bool coarse = p.name.ends_with("_dB") || p.name.ends_with("_deg");
+    const int decimals = coarse ? 1 : (p.name == "CAP" || p.name.starts_with("wn")) ? 2 : 3;
+    for (const double v : p.values) row.push_back(format("%.*f", decimals, v));
+    percentiles.add_row(row);
+  }
+  std::cout << "\n";
+  percentiles.print(std::cout);
+  std::cout << "  (settling time: not computed, the samples are judged by eigen-analysis)\n";
+}
+
+// The worst Monte Carlo sample, the worst case found by the search, and the largest
+// sensitivities of the design margin.
+void print_worst_and_sensitivity_text(const Clearance& r, const DesignOptions& options,
+                                      const UncertaintyModel& uncertainty) {
+  const MonteCarloResult& mc = r.mc;
+  std::cout << format("\nWorst sample #%d: margin %+.3f%s\n  deviations: %s\n", mc.worst,
+                      clearance_margin(mc.worst_evaluation),
+                      mc.worst_failed.empty() ? "" : (", fails " + mc.worst_failed).c_str(),
+                      sigma_list(uncertainty, mc.worst_x, 5).c_str());
+  if (r.worst) {
+    std::cout << format(
+        "Worst case (NLopt LN_COBYLA in the %.3g-sigma set, %d evaluations): margin %+.3f%s "
+        "(Monte Carlo worst %+.3f)\n  deviations: %s\n",
+        r.worst_k, r.worst->evaluations, r.worst->margin,
+        r.worst->evaluation.feasible
+            ? ""
+            : (", fails " + std::string(failed_requirement(r.worst->evaluation, options))).c_str(),
+        clearance_margin(mc.worst_evaluation), sigma_list(uncertainty, r.worst->x, 5).c_str());
+  }
+  std::cout << "\nSensitivity of the design margin per standard deviation (central differences):\n";
+  TextTable sens({"parameter", "d margin / d sigma", "most affected requirement"});
+  for (std::size_t i = 0; i < r.sensitivity.parameters.size() && i < kTopSensitivities; ++i) {
+    const ParameterSensitivity& p = r.sensitivity.parameters[i];
+    std::size_t most = 0;
+    for (std::size_t k = 1; k < p.per_sigma.size(); ++k) {
+      if (std::abs(p.per_sigma[k]) > std::abs(p.per_sigma[most])) most = k;
+    }
+    sens.add_row({uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].name,
+                  format("%+.4f", p.design_margin_per_sigma),
+                  std::string(kRequirementNames[most]) + format(" (%+.4f)", p.per_sigma[most])});
+  }
+  sens.print(std::cout);
+}
+
+int run(RobustCommand c) {
+  prepare_out(c.common);
+  Problem problem = load_problem(c.common);
+  const int jobs = apply_robust_options(c, problem);
   const AircraftModel model = AircraftModel::from_problem(problem);
   const UncertaintyModel uncertainty = UncertaintyModel::from_problem(problem, model);
   const OperatingPoint point = make_operating_point(problem.flight_condition);
   DesignOptions options = design_options_from_problem(problem);
   validate(options);
 
-  // The design: from a file, from the command line, or designed first (design.robust).
-  DesignPoint design;
-  std::string design_source;
-  std::optional<RobustDesignResult> designed;
-  if (c.design_file) {
-    // Fly the file's control law (structure, auto-throttle, actuator) with its gains.
-    const DesignFile file = read_design_file(*c.design_file, problem.controller);
-    design = file.point;
-    options.controller = file.controller;
-    design_source = "design file " + *c.design_file;
-  } else if (c.gains) {
-    design = {problem.flight_condition.lambda, problem.flight_condition.rho,
-              problem.controller.gains};
-    if (c.lambda) design.lambda = checked_option("--lambda", *c.lambda, 0.0, 1.0);
-    if (c.rho) design.rho = checked_option("--rho", *c.rho, 0.0, 1.0);
-    design.gains = parse_gains(*c.gains, design.gains);
-    design_source = "command line";
-  } else {
-    designed =
-        design_robust(uncertainty, point, options, problem.robust_design, problem.uncertainty.seed);
-    design = designed->design.design;
-    design_source = problem.robust_design.scenarios == ScenarioSet::none
-                        ? std::string("nominal design")
-                        : "robust design over " + std::to_string(designed->scenarios) + " " +
-                              to_string(problem.robust_design.scenarios) +
-                              " scenarios (k = " + format("%g", problem.robust_design.k) + ")";
-  }
+  const ClearedDesign design = cleared_design(c, problem, uncertainty, point, options);
+  const Clearance clearance =
+      clear_design(c, problem, jobs, model, uncertainty, options, point, design.point);
+  nlohmann::json report = robust_report(problem, design, options, uncertainty, clearance);
+  RobustFiles files;
+  if (c.common.out_dir)
+    files = write_robust_files(c.common, problem, options, uncertainty, clearance, report);
 
-  MonteCarloOptions mc_options;
-  mc_options.samples = problem.uncertainty.samples;
-  mc_options.seed = problem.uncertainty.seed;
-  mc_options.jobs = jobs;
-  mc_options.reliability = c.reliability;
-  Progress progress("Monte Carlo", mc_options.samples, c.common.quiet || c.common.json);
-  mc_options.progress = [&progress](int done) { progress.update(done); };
-  const MonteCarloResult mc = run_monte_carlo(uncertainty, options, point, design, mc_options);
-  progress.finish();
-  const CandidateEvaluation nominal = evaluate_candidate(model, options, point, design);
-  const SensitivityResult sensitivity = margin_sensitivity(uncertainty, options, point, design, {});
-
-  std::optional<WorstCaseResult> worst;
-  double worst_k = c.k.value_or(0.0);
-  if (c.worst_case) {
-    // Default radius: 3 sigma, or more so that the Monte Carlo worst sample lies inside.
-    if (!c.k) worst_k = std::max(kDefaultWorstCaseK, normal_radius(uncertainty, mc.worst_x));
-    WorstCaseOptions w;
-    w.k = worst_k;
-    w.starts.push_back(mc.worst_x);
-    worst = find_worst_case(uncertainty, options, point, design, w);
-  }
-
-  nlohmann::json report;
-  report["problem"] = problem.name;
-  report["design"] = {{"lambda", design.lambda},
-                      {"rho", design.rho},
-                      {"gains", gains_json(design.gains, options.controller)},
-                      {"source", design_source}};
-  report["nominal"] = {{"margin", clearance_margin(nominal)},
-                       {"feasible", nominal.feasible},
-                       {"failed_requirement", std::string(failed_requirement(nominal, options))}};
-  if (designed) report["robust_design"] = robust_design_json(*designed);
-  report["uncertainty"] = uncertainty_json(uncertainty);
-  report["monte_carlo"] = monte_carlo_json(mc, uncertainty, mc_options.seed);
-  report["sensitivity"] = {{"method", "central finite differences in standard coordinates"},
-                           {"parameters", sensitivity_json(sensitivity, uncertainty, options)}};
-  if (worst)
-    report["worst_case"] = worst_case_json(*worst, uncertainty, options, worst_k,
-                                           clearance_margin(mc.worst_evaluation));
-
-  std::vector<std::string> written;
-  std::string plot_note;
-  if (c.common.out_dir) {
-    const int a = mc.influence.size() > 0 ? mc.influence[0].parameter : -1;
-    const int b = mc.influence.size() > 1 ? mc.influence[1].parameter : -1;
-    write_output(c.common, "robust_samples.dat",
-                 robust_samples_data(mc, uncertainty, mc_options.seed, a, b));
-    if (gnuplot_available()) {
-      const std::string absolute = staged_path(c.common, "robust_samples.dat");
-      const std::string title = format("%s: %d samples, P(Level 1) = %.4f", problem.name.c_str(),
-                                       mc.samples, mc.probability.estimate);
-      write_plots(c.common, robust_histogram_script(absolute, title, options), "robust_margins",
-                  1000, 900);
-      if (a >= 0 && b >= 0) {
-        write_plots(c.common,
-                    robust_scatter_script(
-                        absolute, title, uncertainty.parameters()[static_cast<std::size_t>(a)].name,
-                        uncertainty.parameters()[static_cast<std::size_t>(b)].name),
-                    "robust_scatter", 900, 700);
-      }
-    } else {
-      plot_note =
-          "gnuplot is not installed: wrote the data only (apt-get install gnuplot-nox for the "
-          "plots)";
-    }
-    write_output(c.common, "robust.json", report.dump(2) + "\n");
-    written = finish_out(c.common);
-    report["files"] = written;
-  }
-
-  const bool met = !c.require || mc.probability.one_sided_lower >= *c.require;
+  const bool met = !c.require || clearance.mc.probability.one_sided_lower >= *c.require;
   if (c.common.json) {
     print_json(report);
   } else if (!c.common.quiet) {
-    std::cout << format("MorphFQ robust: %s at %.1f m/s, %.0f m, category %s\n",
-                        problem.name.c_str(), point.speed_m_s, point.altitude_m,
-                        to_string(options.requirements.category).c_str());
-    std::cout << "  design (" << design_source << "): " << design_text(design, options.controller)
-              << "\n";
-    std::cout << format(
-        "  nominal margin %+.3f (%s)\n", clearance_margin(nominal),
-        nominal.feasible ? "every requirement met"
-                         : ("fails " + std::string(failed_requirement(nominal, options))).c_str());
-    if (designed && designed->set != ScenarioSet::none) {
-      std::cout << format("  robust design: worst-scenario margin %+.3f (scenario %d of %d)\n",
-                          designed->worst_margin, designed->worst_scenario, designed->scenarios);
-    }
-    int fitted = 0;
-    for (const UncertainParameter& p : uncertainty.parameters())
-      fitted += p.name.find(':') != std::string::npos;
-    std::cout << format(
-        "  uncertainty: %d parameters (%d fitted coefficients, k = %g; %d fixed-data "
-        "quantities)\n\n",
-        uncertainty.dimension(), fitted, problem.uncertainty.fit_scale,
-        uncertainty.dimension() - fitted);
-    std::cout << format("Monte Carlo: %d samples, seed %u, %d job(s), %.3f s\n", mc.samples,
-                        mc_options.seed, jobs, mc.time_s);
-    std::cout << format(
-        "  P(Level 1, every requirement) = %.4f, 95 %% interval [%.4f, %.4f] (Clopper-Pearson); "
-        "one-sided 95 %% lower bound %.4f\n",
-        mc.probability.estimate, mc.probability.lower, mc.probability.upper,
-        mc.probability.one_sided_lower);
-    std::cout << format("  flying qualities Level 1: %.4f; untrimmable: %.4f\n",
-                        static_cast<double>(mc.level1) / mc.samples, mc.untrimmable_share);
-    std::cout << format(
-        "  samples to show %.4g reliability at 95 %% confidence with no failure: %d\n",
-        mc.reliability, mc.samples_for_reliability);
-    TextTable failures({"requirement", "failed samples"});
-    failures.add_row({"trim", std::to_string(mc.untrimmable)});
-    const auto required = required_requirements(options);
-    for (std::size_t k = 0; k < mc.failures.size(); ++k) {
-      if (required[k])
-        failures.add_row({std::string(kRequirementNames[k]), std::to_string(mc.failures[k])});
-    }
-    failures.print(std::cout);
-    TextTable percentiles({"figure", "p1", "p5", "p50", "p95", "p99"});
-    for (const FigurePercentiles& p : mc.percentiles) {
-      std::vector<std::string> row{p.name};
-      // One resolution per figure, so that a column reads evenly: dampings and margins to
-      // 0.001, CAP (g^-1 s^-2) and wn (rad/s) to 0.01, dB and degrees to 0.1.
-      const bool coarse = p.name.ends_with("_dB") || p.name.ends_with("_deg");
-      const int decimals = coarse ? 1 : (p.name == "CAP" || p.name.starts_with("wn")) ? 2 : 3;
-      for (const double v : p.values) row.push_back(format("%.*f", decimals, v));
-      percentiles.add_row(row);
-    }
-    std::cout << "\n";
-    percentiles.print(std::cout);
-    std::cout << "  (settling time: not computed, the samples are judged by eigen-analysis)\n";
-    std::cout << format("\nWorst sample #%d: margin %+.3f%s\n  deviations: %s\n", mc.worst,
-                        clearance_margin(mc.worst_evaluation),
-                        mc.worst_failed.empty() ? "" : (", fails " + mc.worst_failed).c_str(),
-                        sigma_list(uncertainty, mc.worst_x, 5).c_str());
-    if (worst) {
-      std::cout << format(
-          "Worst case (NLopt LN_COBYLA in the %.3g-sigma set, %d evaluations): margin %+.3f%s "
-          "(Monte Carlo worst %+.3f)\n  deviations: %s\n",
-          worst_k, worst->evaluations, worst->margin,
-          worst->evaluation.feasible
-              ? ""
-              : (", fails " + std::string(failed_requirement(worst->evaluation, options))).c_str(),
-          clearance_margin(mc.worst_evaluation), sigma_list(uncertainty, worst->x, 5).c_str());
-    }
-    std::cout
-        << "\nSensitivity of the design margin per standard deviation (central differences):\n";
-    TextTable sens({"parameter", "d margin / d sigma", "most affected requirement"});
-    for (std::size_t i = 0; i < sensitivity.parameters.size() && i < kTopSensitivities; ++i) {
-      const ParameterSensitivity& p = sensitivity.parameters[i];
-      std::size_t most = 0;
-      for (std::size_t k = 1; k < p.per_sigma.size(); ++k) {
-        if (std::abs(p.per_sigma[k]) > std::abs(p.per_sigma[most])) most = k;
-      }
-      sens.add_row({uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].name,
-                    format("%+.4f", p.design_margin_per_sigma),
-                    std::string(kRequirementNames[most]) + format(" (%+.4f)", p.per_sigma[most])});
-    }
-    sens.print(std::cout);
-    if (!plot_note.empty()) std::cout << plot_note << "\n";
-    for (const std::string& f : written) std::cout << "wrote " << f << "\n";
+    print_robust_header(problem, point, options, uncertainty, design, clearance);
+    print_monte_carlo_text(clearance, options);
+    print_worst_and_sensitivity_text(clearance, options, uncertainty);
+    if (!files.plot_note.empty()) std::cout << files.plot_note << "\n";
+    for (const std::string& f : files.written) std::cout << "wrote " << f << "\n";
     if (c.require) {
       std::cout << format("Requirement P(Level 1) >= %.4g at 95 %% confidence: %s\n", *c.require,
                           met ? "met" : "NOT met");

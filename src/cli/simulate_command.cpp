@@ -136,12 +136,9 @@ double zoom_window_s(const SimulationSpec& spec) {
   return spec.duration_s > 2.0 * window ? window : 0.0;
 }
 
-int run(SimulateCommand command) {
-  if (!command.common.out_dir) command.common.out_dir = "morphfq-simulation";
-  StageLog stages(command.common);
-  prepare_out(command.common);
-  Problem problem = load_problem(command.common);
-  stages.done("loaded " + problem.source);
+// The command line's scenario, duration and sample time applied to the problem, and the
+// design options checked against each other (one design source, the morphing state whole).
+void apply_simulate_options(const SimulateCommand& command, Problem& problem) {
   if (command.scenario) problem.simulation.scenario = scenario_from_string(*command.scenario);
   if (command.duration_s)
     problem.simulation.duration_s = checked_option("--duration", *command.duration_s, 1e-3, 3600.0);
@@ -165,75 +162,96 @@ int run(SimulateCommand command) {
                      " too: the morphing state is the pair (lambda, rho), and half of it would "
                      "silently come from the problem file");
   }
-  const AircraftModel model = AircraftModel::from_problem(problem);
-  DesignPoint design{problem.flight_condition.lambda, problem.flight_condition.rho,
-                     problem.controller.gains};
-  std::string source;
+}
+
+// The design to fly and where it came from.
+struct FlownDesign {
+  DesignPoint point;
+  std::string source;  ///< "design file F", "command line" or "morphfq design of the problem"
+};
+
+// The design from the file (whose control law replaces the problem's), from the command line,
+// or designed first as `morphfq design` would.
+FlownDesign flown_design(const SimulateCommand& command, const AircraftModel& model,
+                         Problem& problem, StageLog& stages) {
+  FlownDesign flown{
+      {problem.flight_condition.lambda, problem.flight_condition.rho, problem.controller.gains},
+      ""};
   if (command.design_file) {
-    // Fly the control law the file was designed for, not the problem's.
     const DesignFile file = read_design_file(*command.design_file, problem.controller);
-    design = file.point;
+    flown.point = file.point;
     problem.controller = file.controller;
-    source = "design file " + *command.design_file;
+    flown.source = "design file " + *command.design_file;
   } else if (command.gains) {
-    if (command.lambda) design.lambda = checked_option("--lambda", *command.lambda, 0.0, 1.0);
-    if (command.rho) design.rho = checked_option("--rho", *command.rho, 0.0, 1.0);
-    design.gains = parse_gains(*command.gains, design.gains);
-    source = "command line";
+    if (command.lambda) flown.point.lambda = checked_option("--lambda", *command.lambda, 0.0, 1.0);
+    if (command.rho) flown.point.rho = checked_option("--rho", *command.rho, 0.0, 1.0);
+    flown.point.gains = parse_gains(*command.gains, flown.point.gains);
+    flown.source = "command line";
   } else {
-    // No design given: design it first, as `morphfq design` would.
     const OperatingPoint point = make_operating_point(problem.flight_condition);
     const DesignResult result =
         design_controller(model, point, design_options_from_problem(problem));
     if (!result.feasible) throw InfeasibleError("no design to simulate: " + result.message);
-    design = result.design;
-    source = "morphfq design of the problem";
+    flown.point = result.design;
+    flown.source = "morphfq design of the problem";
     stages.done("designed the controller (" + std::to_string(result.optimizer.evaluations) +
                 " evaluations)");
   }
-  FlightCondition condition = problem.flight_condition;
-  condition.lambda = design.lambda;
-  condition.rho = design.rho;
-  const OperatingPoint point = make_operating_point(condition);
-  const OpenLoopResult open = evaluate_open_loop(model, point, problem.requirements);
-  if (!open.ok()) throw InfeasibleError(open.trim.message);
+  return flown;
+}
 
+// The closed loop with the design's gains and the open loop (zero gains), on the same plant.
+struct SimulationRuns {
+  SimulationResult closed, open;
+  /// Where a linear run left the range its model holds in (empty for the nonlinear plant).
+  std::optional<LinearValidity> closed_validity, open_validity;
+};
+
+SimulationRuns fly_closed_and_open_loop(const OpenLoopResult& open, const Problem& problem,
+                                        const Gains& gains, PlantModel plant, bool quiet) {
   const SimulationOptions options = simulation_options(problem);
-  const PlantModel plant = command.nonlinear ? PlantModel::nonlinear : PlantModel::linear;
-  Progress progress("simulate", 2, command.common.quiet || command.common.json);
-  const SimulationResult closed =
-      simulate(make_simulation_setup(open, problem.controller, design.gains), options, plant);
+  Progress progress("simulate", 2, quiet);
+  SimulationRuns runs;
+  runs.closed = simulate(make_simulation_setup(open, problem.controller, gains), options, plant);
   progress.update(1);
-  const SimulationResult open_run =
-      simulate(make_simulation_setup(open, problem.controller, Gains{}), options, plant);
+  runs.open = simulate(make_simulation_setup(open, problem.controller, Gains{}), options, plant);
   progress.update(2);
   progress.finish();
-  stages.done("simulated the closed and the open loop");
-  // The linear model holds near its trim only: say where a linear run left that range.
-  std::optional<LinearValidity> closed_validity, open_validity;
   if (plant == PlantModel::linear) {
-    closed_validity = check_linear_validity(closed);
-    open_validity = check_linear_validity(open_run);
+    runs.closed_validity = check_linear_validity(runs.closed);
+    runs.open_validity = check_linear_validity(runs.open);
   }
+  return runs;
+}
 
-  nlohmann::json report = simulation_json(problem, design, source, plant, closed, open_run);
+// The absolute elevator's range over the closed-loop run, trim included, and its limit.
+ElevatorScale elevator_scale(const SimulationResult& closed, double position_limit_rad) {
+  ElevatorScale scale;
+  scale.limit_deg = rad_to_deg(position_limit_rad);
+  scale.lowest_deg = scale.highest_deg = rad_to_deg(closed.trim.elevator_rad);
+  for (double de : closed.history.elevator) {
+    scale.lowest_deg = std::min(scale.lowest_deg, rad_to_deg(closed.trim.elevator_rad + de));
+    scale.highest_deg = std::max(scale.highest_deg, rad_to_deg(closed.trim.elevator_rad + de));
+  }
+  return scale;
+}
+
+// simulation.csv and the plots (or, without gnuplot, a note in the report); returns the files.
+std::vector<std::string> write_histories_and_plots(const CommonOptions& common,
+                                                   const Problem& problem, PlantModel plant,
+                                                   const SimulationRuns& runs,
+                                                   nlohmann::json& report) {
   std::vector<std::string> files;
-  files.push_back(write_output(command.common, "simulation.csv", history_csv(closed, open_run)));
+  files.push_back(write_output(common, "simulation.csv", history_csv(runs.closed, runs.open)));
   if (gnuplot_available()) {
-    const std::string csv = staged_path(command.common, "simulation.csv");
+    const std::string csv = staged_path(common, "simulation.csv");
     const std::string title = format("%s: %s, %s aircraft, T = %.3g s", problem.name.c_str(),
                                      to_string(problem.simulation.scenario).c_str(),
                                      to_string(plant).c_str(), problem.simulation.sample_time_s);
-    ElevatorScale scale;
-    scale.limit_deg = rad_to_deg(problem.elevator.position_limit_rad);
-    scale.lowest_deg = scale.highest_deg = rad_to_deg(closed.trim.elevator_rad);
-    for (double de : closed.history.elevator) {
-      scale.lowest_deg = std::min(scale.lowest_deg, rad_to_deg(closed.trim.elevator_rad + de));
-      scale.highest_deg = std::max(scale.highest_deg, rad_to_deg(closed.trim.elevator_rad + de));
-    }
+    const ElevatorScale scale = elevator_scale(runs.closed, problem.elevator.position_limit_rad);
     const double zoom_s = zoom_window_s(problem.simulation);
-    for (const auto& f : write_plots(command.common, plot_script(csv, title, scale, zoom_s),
-                                     "simulation", 1100, zoom_s > 0.0 ? 1150 : 900)) {
+    for (const auto& f : write_plots(common, plot_script(csv, title, scale, zoom_s), "simulation",
+                                     1100, zoom_s > 0.0 ? 1150 : 900)) {
       files.push_back(f);
     }
   } else {
@@ -241,40 +259,76 @@ int run(SimulateCommand command) {
         "gnuplot is not installed: plots skipped, wrote the CSV only (apt-get install gnuplot-nox "
         "for them)";
   }
+  return files;
+}
+
+// The human summary: scenario, design, both runs' one-liners, linear-validity warnings and,
+// for a step, its rise and settling times.
+void print_simulation_text(const Problem& problem, PlantModel plant, const FlownDesign& flown,
+                           const SimulationRuns& runs, const nlohmann::json& report,
+                           const std::vector<std::string>& files) {
+  std::cout << format("Simulated %s on the %s aircraft: %.4g s, T = %.3g s\n",
+                      to_string(problem.simulation.scenario).c_str(), to_string(plant).c_str(),
+                      problem.simulation.duration_s, problem.simulation.sample_time_s);
+  std::cout << format("  design: lambda %.3f, rho %.3f, from the %s\n", flown.point.lambda,
+                      flown.point.rho, flown.source.c_str());
+  std::cout << "  closed loop: " << runs.closed.summary.one_line() << "\n";
+  std::cout << "  open loop:   " << runs.open.summary.one_line() << "\n";
+  for (const auto& [name, validity] : {std::pair{"closed loop", runs.closed_validity},
+                                       std::pair{"open loop", runs.open_validity}}) {
+    if (validity && !validity->within) {
+      std::cout << "  warning: the " << name << " " << validity->message << "\n";
+    }
+  }
+  if (report.contains("step_info") && report["step_info"].contains("rise_time_s")) {
+    const auto& s = report["step_info"];
+    const auto seconds = [](const nlohmann::json& v) {
+      return v.is_number() ? format("%.3g s", v.get<double>()) : std::string("not reached");
+    };
+    std::cout << "  theta step: rise " << seconds(s["rise_time_s"]) << ", settling (2 %) "
+              << seconds(s["settling_time_s"])
+              << format(", overshoot %.3g %%\n", s["overshoot_pct"].get<double>());
+  }
+  if (!gnuplot_available()) std::cout << "  " << report["note"].get<std::string>() << "\n";
+  for (const auto& f : files) std::cout << "wrote " << f << "\n";
+}
+
+int run(SimulateCommand command) {
+  if (!command.common.out_dir) command.common.out_dir = "morphfq-simulation";
+  StageLog stages(command.common);
+  prepare_out(command.common);
+  Problem problem = load_problem(command.common);
+  stages.done("loaded " + problem.source);
+  apply_simulate_options(command, problem);
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  const FlownDesign flown = flown_design(command, model, problem, stages);
+  FlightCondition condition = problem.flight_condition;
+  condition.lambda = flown.point.lambda;
+  condition.rho = flown.point.rho;
+  const OperatingPoint point = make_operating_point(condition);
+  const OpenLoopResult open = evaluate_open_loop(model, point, problem.requirements);
+  if (!open.ok()) throw InfeasibleError(open.trim.message);
+
+  const PlantModel plant = command.nonlinear ? PlantModel::nonlinear : PlantModel::linear;
+  const SimulationRuns runs = fly_closed_and_open_loop(open, problem, flown.point.gains, plant,
+                                                       command.common.quiet || command.common.json);
+  stages.done("simulated the closed and the open loop");
+
+  nlohmann::json report =
+      simulation_json(problem, flown.point, flown.source, plant, runs.closed, runs.open);
+  std::vector<std::string> files =
+      write_histories_and_plots(command.common, problem, plant, runs, report);
   stages.done("wrote the time histories and plots");
   report["files"] = files;
-  files.push_back(write_output(command.common, "simulation.json", report.dump(2) + "\n"));
+  write_output(command.common, "simulation.json", report.dump(2) + "\n");
   files = finish_out(command.common);
   report["files"] = files;
   if (command.common.json) {
     print_json(report);
   } else if (!command.common.quiet) {
-    std::cout << format("Simulated %s on the %s aircraft: %.4g s, T = %.3g s\n",
-                        to_string(problem.simulation.scenario).c_str(), to_string(plant).c_str(),
-                        problem.simulation.duration_s, problem.simulation.sample_time_s);
-    std::cout << format("  design: lambda %.3f, rho %.3f, from the %s\n", design.lambda, design.rho,
-                        source.c_str());
-    std::cout << "  closed loop: " << closed.summary.one_line() << "\n";
-    std::cout << "  open loop:   " << open_run.summary.one_line() << "\n";
-    for (const auto& [name, validity] :
-         {std::pair{"closed loop", closed_validity}, std::pair{"open loop", open_validity}}) {
-      if (validity && !validity->within) {
-        std::cout << "  warning: the " << name << " " << validity->message << "\n";
-      }
-    }
-    if (report.contains("step_info") && report["step_info"].contains("rise_time_s")) {
-      const auto& s = report["step_info"];
-      const auto seconds = [](const nlohmann::json& v) {
-        return v.is_number() ? format("%.3g s", v.get<double>()) : std::string("not reached");
-      };
-      std::cout << "  theta step: rise " << seconds(s["rise_time_s"]) << ", settling (2 %) "
-                << seconds(s["settling_time_s"])
-                << format(", overshoot %.3g %%\n", s["overshoot_pct"].get<double>());
-    }
-    if (!gnuplot_available()) std::cout << "  " << report["note"].get<std::string>() << "\n";
-    for (const auto& f : files) std::cout << "wrote " << f << "\n";
+    print_simulation_text(problem, plant, flown, runs, report, files);
   }
-  return verdict_exit_code(closed.summary.ok());
+  return verdict_exit_code(runs.closed.summary.ok());
 }
 
 }  // namespace
