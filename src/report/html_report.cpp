@@ -133,19 +133,13 @@ std::string pretty_key(const std::string& key) {
   return html_escape(s);
 }
 
-// Renders any JSON object: scalars in a key/value table, arrays of objects as tables, numeric
-// arrays of one length >= 3 as a plot of the first against the others (and a table), nested
-// objects as sub-blocks.
-std::string json_block(const json& block, const std::string& title, int depth) {
-  std::ostringstream o;
-  if (!title.empty())
-    o << "<h" << std::min(3 + depth, 6) << ">" << title << "</h" << std::min(3 + depth, 6) << ">\n";
-  if (!block.is_object()) {
-    o << "<p>" << cell(block) << "</p>\n";
-    return o.str();
-  }
+// Numeric arrays of one length >= 3, as (key, values): the first is the x axis.
+using JsonSeries = std::vector<std::pair<std::string, const json*>>;
+
+// Scalars and numeric arrays shorter than 3 in a key/value table; longer numeric arrays
+// collected as series.
+std::string json_scalars(const json& block, JsonSeries& series) {
   Table scalars({"quantity", "value"}, "kv");
-  std::vector<std::pair<std::string, const json*>> series;
   for (auto it = block.begin(); it != block.end(); ++it) {
     const json& v = it.value();
     if (v.is_primitive()) {
@@ -158,61 +152,86 @@ std::string json_block(const json& block, const std::string& title, int depth) {
       series.emplace_back(it.key(), &v);
     }
   }
-  if (!scalars.empty()) o << scalars.html();
-  if (series.size() >= 2) {
-    const std::size_t n = series.front().second->size();
-    SvgPlotOptions po;
-    po.x_label = series.front().first;
-    const bool log_x = series.front().first.find("rad_s") != std::string::npos ||
-                       series.front().first.find("frequency") != std::string::npos;
-    po.log_x = log_x;
-    SvgPlot plot(po);
-    const char* colors[] = {kClosedColor, kOpenColor, "#2e8b57", "#6a5acd", "#708090"};
-    std::vector<double> x;
-    for (const json& e : *series.front().second) x.push_back(number(e));
-    std::vector<std::string> header = {pretty_key(series.front().first)};
-    for (std::size_t k = 1, c = 0; k < series.size(); ++k) {
-      if (series[k].second->size() != n) continue;
-      SvgSeries s;
-      s.x = x;
-      for (const json& e : *series[k].second) s.y.push_back(number(e));
-      s.label = series[k].first;
-      s.color = colors[c++ % 5];
-      plot.add(std::move(s));
-      header.push_back(pretty_key(series[k].first));
-    }
-    o << figure(plot.svg(), "From the JSON arrays of this block.");
-    Table data(header, "data");
-    for (std::size_t i = 0; i < n; ++i) {
-      std::vector<std::string> r;
-      for (const auto& [key, values] : series) {
-        if (values->size() == n) r.push_back(cell((*values)[i]));
-      }
-      data.row(std::move(r));
-    }
-    o << "<details><summary>" << n << " samples</summary>" << data.html() << "</details>\n";
+  return scalars.empty() ? std::string() : scalars.html();
+}
+
+// The series of the first one's length plotted against the first (a log axis when the first
+// is a frequency), and their samples in a folded table.
+std::string json_series_figure(const JsonSeries& series) {
+  std::ostringstream o;
+  const std::size_t n = series.front().second->size();
+  SvgPlotOptions po;
+  po.x_label = series.front().first;
+  po.log_x = series.front().first.find("rad_s") != std::string::npos ||
+             series.front().first.find("frequency") != std::string::npos;
+  SvgPlot plot(po);
+  const char* colors[] = {kClosedColor, kOpenColor, "#2e8b57", "#6a5acd", "#708090"};
+  std::vector<double> x;
+  for (const json& e : *series.front().second) x.push_back(number(e));
+  std::vector<std::string> header = {pretty_key(series.front().first)};
+  for (std::size_t k = 1, c = 0; k < series.size(); ++k) {
+    if (series[k].second->size() != n) continue;
+    SvgSeries s;
+    s.x = x;
+    for (const json& e : *series[k].second) s.y.push_back(number(e));
+    s.label = series[k].first;
+    s.color = colors[c++ % 5];
+    plot.add(std::move(s));
+    header.push_back(pretty_key(series[k].first));
   }
+  o << figure(plot.svg(), "From the JSON arrays of this block.");
+  Table data(header, "data");
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::string> r;
+    for (const auto& [key, values] : series) {
+      if (values->size() == n) r.push_back(cell((*values)[i]));
+    }
+    data.row(std::move(r));
+  }
+  o << "<details><summary>" << n << " samples</summary>" << data.html() << "</details>\n";
+  return o.str();
+}
+
+// An array of objects as one table: a column per scalar key, in order of first appearance.
+std::string json_object_table(const json& objects) {
+  std::vector<std::string> keys;
+  std::set<std::string> seen;
+  for (const json& e : objects) {
+    for (auto k = e.begin(); k != e.end(); ++k) {
+      if (k.value().is_primitive() && seen.insert(k.key()).second) keys.push_back(k.key());
+    }
+  }
+  std::vector<std::string> header;
+  for (const std::string& k : keys) header.push_back(pretty_key(k));
+  Table t(header, "data");
+  for (const json& e : objects) {
+    std::vector<std::string> r;
+    for (const std::string& k : keys) r.push_back(cell(at(e, k.c_str())));
+    t.row(std::move(r));
+  }
+  return t.html();
+}
+
+// Renders any JSON object: scalars in a key/value table, arrays of objects as tables, numeric
+// arrays of one length >= 3 as a plot of the first against the others (and a table), nested
+// objects as sub-blocks.
+std::string json_block(const json& block, const std::string& title, int depth) {
+  std::ostringstream o;
+  if (!title.empty())
+    o << "<h" << std::min(3 + depth, 6) << ">" << title << "</h" << std::min(3 + depth, 6) << ">\n";
+  if (!block.is_object()) {
+    o << "<p>" << cell(block) << "</p>\n";
+    return o.str();
+  }
+  JsonSeries series;
+  o << json_scalars(block, series);
+  if (series.size() >= 2) o << json_series_figure(series);
   for (auto it = block.begin(); it != block.end(); ++it) {
     const json& v = it.value();
     if (object_array(v)) {
-      std::vector<std::string> keys;
-      std::set<std::string> seen;
-      for (const json& e : v) {
-        for (auto k = e.begin(); k != e.end(); ++k) {
-          if (k.value().is_primitive() && seen.insert(k.key()).second) keys.push_back(k.key());
-        }
-      }
-      std::vector<std::string> header;
-      for (const std::string& k : keys) header.push_back(pretty_key(k));
-      Table t(header, "data");
-      for (const json& e : v) {
-        std::vector<std::string> r;
-        for (const std::string& k : keys) r.push_back(cell(at(e, k.c_str())));
-        t.row(std::move(r));
-      }
       o << "<h" << std::min(4 + depth, 6) << ">" << pretty_key(it.key()) << "</h"
         << std::min(4 + depth, 6) << ">\n"
-        << t.html();
+        << json_object_table(v);
     } else if (v.is_object()) {
       o << json_block(v, pretty_key(it.key()), depth + 1);
     }
@@ -461,47 +480,51 @@ std::vector<double> scaled(const std::vector<double>& v, double factor, double o
   return out;
 }
 
-std::string responses_section(const HtmlReportInput& in) {
+// The pitch-attitude step: theta and the elevator against the +-2 % band and the settling
+// time, beside the step's figures.
+std::string step_response_part(const HtmlReportInput& in) {
   const HtmlReportFigures& f = in.figures;
   const json& step = at(at(in.design, "validation"), "step_response");
-  std::ostringstream o;
-  if (!f.has_responses) {
-    o << "<p>No trimmed design point: no time responses.</p>\n";
-    return section("responses", "Time responses", o.str());
-  }
   const double to_deg = rad_to_deg(1.0);
-  if (f.has_step) {
-    const TimeHistory& h = f.step_closed.history;
-    SvgPlotOptions po;
-    po.title = "θref step of " + fmt(in.pitch_step_deg, "%.3g") + " deg (linear, sampled loop)";
-    po.x_label = "t (s)";
-    po.y_label = "Δθ (deg)";
-    SvgPlot plot(po);
-    plot.add(SvgSeries{h.t, scaled(h.theta, to_deg), "Δθ", kClosedColor, SvgMark::line});
-    plot.add(SvgSeries{h.t, scaled(h.elevator, to_deg), "Δδe", "#2e8b57", SvgMark::dashed_line});
-    plot.add(SvgReferenceLine{false, in.pitch_step_deg, "", "#444444"});
-    plot.add(SvgReferenceLine{false, 1.02 * in.pitch_step_deg, "θref ± 2 %", kRequirementColor});
-    plot.add(SvgReferenceLine{false, 0.98 * in.pitch_step_deg, "", kRequirementColor});
-    const double ts = number(at(step, "settling_time_s"));
-    if (std::isfinite(ts))
-      plot.add(SvgReferenceLine{true, ts, "settled " + fmt(ts, "%.3g") + " s", kRequirementColor});
-    o << "<div class=\"side\">"
-      << figure(plot.svg(),
-                "Pitch attitude and elevator after a step in &theta;<sub>ref</sub>; dashed "
-                "grey: &theta;<sub>ref</sub>; dashed red: the &plusmn;2 % settling band and the "
-                "settling time.");
-    Table t({"figure", "value"}, "kv");
-    t.row({"step", cell(at(step, "step_deg")) + " deg"});
-    t.row({"rise time (10-90 %)", cell(at(step, "rise_time_s")) + " s"});
-    t.row({"settling time (2 %)", cell(at(step, "settling_time_s")) + " s"});
-    t.row({"overshoot", cell(at(step, "overshoot_pct")) + " %"});
-    t.row({"settled", cell(at(step, "settled"))});
-    t.row({"peak elevator", cell(at(step, "peak_elevator_deg")) + " deg (limit " +
-                                fmt(in.elevator_limit_deg, "%.3g") + " deg)"});
-    t.row({"peak elevator rate", cell(at(step, "peak_elevator_rate_deg_s")) + " deg/s"});
-    t.row({"time at the elevator limit", cell(at(step, "elevator_at_limit_fraction"))});
-    o << "<div>" << t.html() << "</div></div>\n";
-  }
+  std::ostringstream o;
+  const TimeHistory& h = f.step_closed.history;
+  SvgPlotOptions po;
+  po.title = "θref step of " + fmt(in.pitch_step_deg, "%.3g") + " deg (linear, sampled loop)";
+  po.x_label = "t (s)";
+  po.y_label = "Δθ (deg)";
+  SvgPlot plot(po);
+  plot.add(SvgSeries{h.t, scaled(h.theta, to_deg), "Δθ", kClosedColor, SvgMark::line});
+  plot.add(SvgSeries{h.t, scaled(h.elevator, to_deg), "Δδe", "#2e8b57", SvgMark::dashed_line});
+  plot.add(SvgReferenceLine{false, in.pitch_step_deg, "", "#444444"});
+  plot.add(SvgReferenceLine{false, 1.02 * in.pitch_step_deg, "θref ± 2 %", kRequirementColor});
+  plot.add(SvgReferenceLine{false, 0.98 * in.pitch_step_deg, "", kRequirementColor});
+  const double ts = number(at(step, "settling_time_s"));
+  if (std::isfinite(ts))
+    plot.add(SvgReferenceLine{true, ts, "settled " + fmt(ts, "%.3g") + " s", kRequirementColor});
+  o << "<div class=\"side\">"
+    << figure(plot.svg(),
+              "Pitch attitude and elevator after a step in &theta;<sub>ref</sub>; dashed "
+              "grey: &theta;<sub>ref</sub>; dashed red: the &plusmn;2 % settling band and the "
+              "settling time.");
+  Table t({"figure", "value"}, "kv");
+  t.row({"step", cell(at(step, "step_deg")) + " deg"});
+  t.row({"rise time (10-90 %)", cell(at(step, "rise_time_s")) + " s"});
+  t.row({"settling time (2 %)", cell(at(step, "settling_time_s")) + " s"});
+  t.row({"overshoot", cell(at(step, "overshoot_pct")) + " %"});
+  t.row({"settled", cell(at(step, "settled"))});
+  t.row({"peak elevator", cell(at(step, "peak_elevator_deg")) + " deg (limit " +
+                              fmt(in.elevator_limit_deg, "%.3g") + " deg)"});
+  t.row({"peak elevator rate", cell(at(step, "peak_elevator_rate_deg_s")) + " deg/s"});
+  t.row({"time at the elevator limit", cell(at(step, "elevator_at_limit_fraction"))});
+  o << "<div>" << t.html() << "</div></div>\n";
+  return o.str();
+}
+
+// The alpha disturbance with and without the controller, and the Level-1 decay envelope.
+std::string disturbance_part(const HtmlReportInput& in) {
+  const HtmlReportFigures& f = in.figures;
+  const double to_deg = rad_to_deg(1.0);
+  std::ostringstream o;
   const TimeHistory& c = f.disturbance_closed.history;
   const TimeHistory& u = f.disturbance_open.history;
   SvgPlotOptions po;
@@ -542,7 +565,17 @@ std::string responses_section(const HtmlReportInput& in) {
   t.row({"closed-loop peak elevator",
          fmt(rad_to_deg(f.disturbance_closed.summary.peak_elevator_rad), "%.4g") + " deg"});
   o << "<div>" << t.html() << "</div></div>\n";
-  return section("responses", "Time responses", o.str());
+  return o.str();
+}
+
+std::string responses_section(const HtmlReportInput& in) {
+  if (!in.figures.has_responses) {
+    return section("responses", "Time responses",
+                   "<p>No trimmed design point: no time responses.</p>\n");
+  }
+  std::string html = in.figures.has_step ? step_response_part(in) : std::string();
+  html += disturbance_part(in);
+  return section("responses", "Time responses", html);
 }
 
 std::string map_color(int level) {
@@ -787,38 +820,42 @@ HtmlReportInput html_report_input(const Problem& problem, json design,
   return in;
 }
 
-std::string html_report(const HtmlReportInput& in) {
+namespace {
+
+// The design report's blocks rendered by their own sections; everything else is rendered
+// generically.
+bool has_own_section(const std::string& key) {
+  static const std::set<std::string> keys = {"design",
+                                             "feasible",
+                                             "message",
+                                             "category",
+                                             "class",
+                                             "trim",
+                                             "open_loop",
+                                             "closed_loop",
+                                             "level",
+                                             "margin",
+                                             "limiting",
+                                             "failed_requirement",
+                                             "failed_requirement_text",
+                                             "objective",
+                                             "optimizer",
+                                             "validation",
+                                             "command_response",
+                                             "bandwidth",
+                                             "equivalent_system",
+                                             "robust",
+                                             "robust_analysis",
+                                             "schedule",
+                                             "files",
+                                             "note"};
+  return keys.count(key) > 0;
+}
+
+// The title line: the design's verdict, validation, morphing state, gains and margin.
+std::string report_header(const HtmlReportInput& in) {
   const json& d = in.design;
-  // Blocks rendered by their own sections; everything else is rendered generically.
-  static const std::set<std::string> known = {"design",
-                                              "feasible",
-                                              "message",
-                                              "category",
-                                              "class",
-                                              "trim",
-                                              "open_loop",
-                                              "closed_loop",
-                                              "level",
-                                              "margin",
-                                              "limiting",
-                                              "failed_requirement",
-                                              "failed_requirement_text",
-                                              "objective",
-                                              "optimizer",
-                                              "validation",
-                                              "command_response",
-                                              "bandwidth",
-                                              "equivalent_system",
-                                              "robust",
-                                              "robust_analysis",
-                                              "schedule",
-                                              "files",
-                                              "note"};
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-    << "<title>MorphFQ design report: " << html_escape(in.problem_name) << "</title>\n"
-    << "<style>" << kStyle << "</style>\n</head>\n<body>\n";
   const bool feasible = at(d, "feasible") == json(true);
   const json& validation = at(d, "validation");
   o << "<header><h1>MorphFQ design report: <span id=\"problem-name\">"
@@ -830,29 +867,52 @@ std::string html_report(const HtmlReportInput& in) {
     << ", &rho; = " << morphing_text(at(at(d, "design"), "rho")) << ", "
     << gains_text(at(at(d, "design"), "gains")) << "; margin " << signed_margin(at(d, "margin"))
     << " limited by " << cell(at(d, "limiting")) << ".</p></header>\n";
+  return o.str();
+}
 
-  // Further blocks: the figures of the design (command response, bandwidth, equivalent
-  // system, unknown blocks) after the time responses; the robust analysis and the schedule,
-  // which look beyond the design point, after the validation.
-  struct Block {
-    std::string key, title;
-  };
+// A block of the design JSON rendered generically, under its own section.
+struct Block {
+  std::string key, title;
+};
+
+// The further blocks: the figures of the design (command response, bandwidth, equivalent
+// system, unknown blocks) go after the time responses; the robust analysis and the schedule,
+// which look beyond the design point, after the validation.
+struct FurtherBlocks {
   std::vector<Block> figures, beyond;
+};
+
+FurtherBlocks further_blocks(const json& d) {
+  FurtherBlocks b;
   for (const auto& [key, title] :
        {std::pair<std::string, std::string>{"command_response", "Command response"},
         {"bandwidth", "Bandwidth"},
         {"equivalent_system", "Equivalent system"}}) {
-    if (d.contains(key)) figures.push_back({key, title});
+    if (d.contains(key)) b.figures.push_back({key, title});
   }
   for (auto it = d.begin(); it != d.end(); ++it) {
-    if (!known.count(it.key()) && it.value().is_structured())
-      figures.push_back({it.key(), pretty_key(it.key())});
+    if (!has_own_section(it.key()) && it.value().is_structured())
+      b.figures.push_back({it.key(), pretty_key(it.key())});
   }
   for (const auto& [key, title] : {std::pair<std::string, std::string>{"robust", "Robust analysis"},
                                    {"robust_analysis", "Robust analysis"},
                                    {"schedule", "Schedule"}}) {
-    if (d.contains(key)) beyond.push_back({key, title});
+    if (d.contains(key)) b.beyond.push_back({key, title});
   }
+  return b;
+}
+
+}  // namespace
+
+std::string html_report(const HtmlReportInput& in) {
+  const json& d = in.design;
+  std::ostringstream o;
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+    << "<title>MorphFQ design report: " << html_escape(in.problem_name) << "</title>\n"
+    << "<style>" << kStyle << "</style>\n</head>\n<body>\n";
+  o << report_header(in);
+  const auto [figures, beyond] = further_blocks(d);
   auto links = [](const std::vector<Block>& blocks) {
     std::string html;
     for (const Block& b : blocks)
@@ -872,7 +932,7 @@ std::string html_report(const HtmlReportInput& in) {
     << links(beyond) << "<a href=\"#optimizer\">Optimizer</a></nav>\n";
   o << problem_section(in) << loops_section(in) << poles_section(in) << bode_section(in)
     << responses_section(in) << sections(figures) << map_section(in)
-    << validation_section(validation) << sections(beyond);
+    << validation_section(at(d, "validation")) << sections(beyond);
   o << optimizer_section(d);
   o << "<footer>MorphFQ " << MORPHFQ_VERSION
     << " &mdash; linear figures recomputed at the design point from "
