@@ -47,6 +47,7 @@ set(MORPHFQ_TEST_SOURCES
   schedule/morphing_benefit_test.cpp
   schedule/drag_schedule_test.cpp
   schedule/schedule_test.cpp
+  simulation/actuator_test.cpp
   simulation/damping_estimate_test.cpp
   simulation/discrete_pid_test.cpp
   simulation/discretize_test.cpp
@@ -100,4 +101,12 @@ if(MORPHFQ_TEST_PYTHON)
            COMMAND ${MORPHFQ_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_report_test.py
                    $<TARGET_FILE:morphfq_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_in_browser)
   set_tests_properties(report_in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "browser")
+endif()
+
+# tools/long_functions.py on synthetic C++ (a 90-line function flagged, an 80-line one not):
+# tests/tools/long_functions_test.py, a fraction of a second.
+if(MORPHFQ_TEST_PYTHON)
+  add_test(NAME long_functions_script
+           COMMAND ${MORPHFQ_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/long_functions_test.py
+                   ${PROJECT_SOURCE_DIR})
 endif()

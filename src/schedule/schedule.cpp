@@ -17,11 +17,11 @@
 #include "morphfq/analysis/closed_loop.hpp"
 #include "morphfq/analysis/open_loop.hpp"
 #include "morphfq/core/error.hpp"
-#include "morphfq/core/rk4.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/model/atmosphere.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
 #include "morphfq/model/trim.hpp"
+#include "morphfq/simulation/actuator.hpp"
 #include "morphfq/simulation/discrete_pid.hpp"
 
 namespace morphfq {
@@ -356,42 +356,19 @@ void explain_candidate(const CandidateEvaluation& e, const AircraftModel& model,
 // The augmented state [V, alpha, q, theta, elevator] of the transition.
 using TransitionState = std::array<double, 5>;
 
-struct ActuatorModel {
-  double time_constant_s = 0.0;
-  double rate_limit_rad_s = std::numeric_limits<double>::infinity();
-  double position_limit_rad = 0.0;
-  double sub_step_s = 0.0;
-};
-
-// d/dt of the augmented state. The elevator: first-order lag toward the command, its rate
-// clamped to the rate limit (with tau = 0, the lag is replaced by reaching the command within
-// one sub-step); the aircraft sees the elevator clamped to its travel.
-TransitionState transition_derivative(const PlantParameters& plant, double density,
-                                      const TransitionState& z, double elevator_command,
-                                      double throttle, const ActuatorModel& actuator) {
-  const double elevator =
-      std::clamp(z[4], -actuator.position_limit_rad, actuator.position_limit_rad);
-  const std::array<double, 4> x{z[0], z[1], z[2], z[3]};
-  const std::array<double, 4> xdot =
-      longitudinal_state_derivative(plant, density, x, {elevator, throttle});
-  const double tau =
-      actuator.time_constant_s > 0.0 ? actuator.time_constant_s : actuator.sub_step_s;
-  const double rate = std::clamp((elevator_command - z[4]) / tau, -actuator.rate_limit_rad_s,
-                                 actuator.rate_limit_rad_s);
-  return {xdot[0], xdot[1], xdot[2], xdot[3], rate};
-}
-
-// One sub-step of the transition (RK4, the command and throttle held), the elevator state
-// kept within its travel.
+// One sub-step of the transition through the simulation's elevator actuator (the command
+// and throttle held): actuator_step gives its exact path, actuated_rk4_step flies the aircraft
+// (RK4) on it.
 TransitionState transition_step(const PlantParameters& plant, double density,
                                 const TransitionState& z, double elevator_command, double throttle,
-                                const ActuatorModel& actuator, double h) {
-  const auto f = [&](const TransitionState& s, double) {
-    return transition_derivative(plant, density, s, elevator_command, throttle, actuator);
+                                const ElevatorActuator& actuator, double h) {
+  const auto f = [&](const std::array<double, 4>& x, double elevator, double) {
+    return longitudinal_state_derivative(plant, density, x, {elevator, throttle});
   };
-  TransitionState next = rk4_step(f, z, 0.0, h);
-  next[4] = std::clamp(next[4], -actuator.position_limit_rad, actuator.position_limit_rad);
-  return next;
+  const ActuatorStep path = actuator_step(actuator, z[4], elevator_command, h);
+  const ActuatedState next = actuated_rk4_step(f, {z[0], z[1], z[2], z[3]}, z[4], elevator_command,
+                                               path, actuator.time_constant_s, 0.0, h);
+  return {next.x[0], next.x[1], next.x[2], next.x[3], next.elevator};
 }
 
 // A sampled PI(D) whose gains change every sample: one DiscretePid given the current gains
@@ -836,9 +813,9 @@ struct TransitionSetup {
   double sample_time_s = 0.0;  ///< T
   int samples = 0;
   int sub_steps = 1;
-  double sub_step_s = 0.0;  ///< h = T / sub_steps
-  double direction = 1.0;   ///< +1 accelerating, -1 decelerating
-  ActuatorModel actuator;
+  double sub_step_s = 0.0;    ///< h = T / sub_steps
+  double direction = 1.0;     ///< +1 accelerating, -1 decelerating
+  ElevatorActuator actuator;  ///< absolute elevator, travel +-position limit
   std::vector<GainInfo> gain_slots;
   OperatingPoint base;
 
@@ -870,11 +847,10 @@ TransitionSetup transition_setup(const ScheduleOptions& o, TransitionResult& r) 
   setup.sub_step_s = t.sample_time_s / setup.sub_steps;
   setup.direction = r.speed_end_m_s >= r.speed_start_m_s ? 1.0 : -1.0;
   setup.actuator.time_constant_s = o.design.controller.actuator_time_constant_s;
-  setup.actuator.position_limit_rad = t.elevator.position_limit_rad;
-  setup.actuator.rate_limit_rad_s = t.elevator.rate_limit_rad_s > 0.0
-                                        ? t.elevator.rate_limit_rad_s
-                                        : std::numeric_limits<double>::infinity();
-  setup.actuator.sub_step_s = setup.sub_step_s;
+  setup.actuator.min_rad = -t.elevator.position_limit_rad;
+  setup.actuator.max_rad = t.elevator.position_limit_rad;
+  if (t.elevator.rate_limit_rad_s > 0.0)
+    setup.actuator.rate_limit_rad_s = t.elevator.rate_limit_rad_s;
   setup.gain_slots = structure_gains(o.design.controller);
   setup.base = schedule_operating_point(o, r.speed_start_m_s, r.altitude_m);
   for (const GainInfo& g : setup.gain_slots) r.gain_names.emplace_back(g.name);
@@ -938,7 +914,7 @@ void record_sample(TransitionResult& r, const TransitionSetup& setup, double tim
                    const TransitionState& z, double alpha_trim, const Trim& reference,
                    double throttle, double lambda, double rho, const DesignPoint& scheduled) {
   TransitionHistory& hist = r.history;
-  const double limit = setup.actuator.position_limit_rad;
+  const double limit = setup.actuator.max_rad;
   hist.t.push_back(time);
   hist.speed_ref_m_s.push_back(speed_ref);
   hist.speed_m_s.push_back(z[0]);
@@ -1053,7 +1029,7 @@ TransitionResult simulate_transition(const AircraftModel& model, const ScheduleF
     if (!here.ok()) ++r.trim_failures;
 
     const TransitionCommand command =
-        control.update(scheduled, reference, z, speed_ref, setup.actuator.position_limit_rad);
+        control.update(scheduled, reference, z, speed_ref, setup.actuator.max_rad);
     if (command.elevator_saturated) ++elevator_saturated;
     if (command.throttle_saturated) ++throttle_saturated;
 

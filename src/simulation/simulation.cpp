@@ -16,9 +16,9 @@
 #include <Eigen/Dense>
 
 #include "morphfq/core/error.hpp"
-#include "morphfq/core/rk4.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
+#include "morphfq/simulation/actuator.hpp"
 #include "morphfq/simulation/discrete_pid.hpp"
 
 namespace morphfq {
@@ -94,73 +94,6 @@ Signals make_signals(const SimulationOptions& o) {
           o.spec.doublet_half_period_s,
           o.spec.gust_speed_m_s,
           o.spec.gust_duration_s};
-}
-
-// ---------------------------------------------------------------------------------------
-// The elevator actuator over one sub-step with the command held.
-
-struct ActuatorStep {
-  double end = 0.0;        ///< position at the end of the sub-step
-  double mean = 0.0;       ///< mean position over the sub-step
-  double peak_rate = 0.0;  ///< largest |rate| within the sub-step
-  bool rate_limited = false;
-  bool position_limited = false;
-};
-
-/// tau > 0: de_dot = sat_r((cmd - de) / tau), solved exactly: the actuator moves at the rate
-/// limit r until |cmd - de| = r tau, then exponentially. tau = 0: de moves towards cmd at the
-/// rate r (instantly when r is infinite). Then the travel [lo, hi] clamps the position.
-ActuatorStep actuator_step(double start, double command, double h, double tau, double rate,
-                           double lo, double hi) {
-  ActuatorStep a;
-  const double distance = command - start;
-  const double sign = distance >= 0.0 ? 1.0 : -1.0;
-  const double gap = std::abs(distance);
-  if (tau > 0.0) {
-    if (gap <= rate * tau) {
-      const double decay = std::exp(-h / tau);
-      a.end = command - distance * decay;
-      a.mean = command - distance * (tau / h) * (1.0 - decay);
-      a.peak_rate = gap / tau;
-    } else {
-      a.rate_limited = true;
-      a.peak_rate = rate;
-      const double ramp_time = (gap - rate * tau) / rate;
-      if (ramp_time >= h) {
-        a.end = start + sign * rate * h;
-        a.mean = start + 0.5 * sign * rate * h;
-      } else {
-        const double remaining = h - ramp_time;
-        const double decay = std::exp(-remaining / tau);
-        const double left = sign * rate * tau;  // command - position when the ramp ends
-        const double ramp_end = command - left;
-        a.end = command - left * decay;
-        a.mean = (0.5 * (start + ramp_end) * ramp_time +
-                  (command * remaining - left * tau * (1.0 - decay))) /
-                 h;
-      }
-    }
-  } else if (std::isinf(rate) || gap <= 0.0) {
-    a.end = a.mean = command;
-    a.peak_rate = gap > 0.0 ? kInf : 0.0;
-  } else {
-    a.peak_rate = rate;
-    const double reach_time = gap / rate;
-    if (reach_time >= h) {
-      a.rate_limited = true;
-      a.end = start + sign * rate * h;
-      a.mean = start + 0.5 * sign * rate * h;
-    } else {
-      a.end = command;
-      a.mean = (0.5 * (start + command) * reach_time + command * (h - reach_time)) / h;
-    }
-  }
-  if (a.end < lo || a.end > hi) {
-    a.position_limited = true;
-    a.end = std::clamp(a.end, lo, hi);
-    a.mean = std::clamp(a.mean, lo, hi);
-  }
-  return a;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -462,26 +395,17 @@ struct NonlinearPlant {
 
   bool step(double command, double throttle, double t, double h, const ActuatorStep& act) {
     const double dt = trim_throttle + throttle;
-    if (tau > 0.0 && !act.rate_limited && !act.position_limited) {
-      // RK4 on [x, de] with de_dot = (de_cmd - de) / tau.
-      const double cmd = trim_elevator + command;
-      using State = std::array<double, 5>;
-      const auto f = [&](const State& s, double time) {
-        const std::array<double, 4> xs{s[0], s[1], s[2], s[3]};
-        const auto xd = derivative(xs, s[4], dt, time);
-        return State{xd[0], xd[1], xd[2], xd[3], (cmd - s[4]) / tau};
-      };
-      const State next = rk4_step(f, State{x[0], x[1], x[2], x[3], de}, t, h);
-      for (int i = 0; i < 4; ++i) x[i] = next[i];
-      de = next[4];
-    } else {
-      const double elevator = trim_elevator + act.mean;
-      const auto f = [&](const std::array<double, 4>& s, double time) {
-        return derivative(s, elevator, dt, time);
-      };
-      x = rk4_step(f, x, t, h);
-      de = trim_elevator + act.end;
-    }
+    // The actuator's path and the command are perturbations (Delta de): shifted to absolute.
+    ActuatorStep path = act;
+    path.end += trim_elevator;
+    path.mean += trim_elevator;
+    const auto f = [&](const std::array<double, 4>& s, double elevator, double time) {
+      return derivative(s, elevator, dt, time);
+    };
+    const ActuatedState next =
+        actuated_rk4_step(f, x, de, trim_elevator + command, path, tau, t, h);
+    x = next.x;
+    de = next.elevator;
     const bool finite =
         std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); }) &&
         std::isfinite(de);
@@ -517,113 +441,105 @@ Eigen::Vector4d initial_perturbation(const SimulationOptions& o) {
   return dx;
 }
 
-template <class Plant>
-void run_loop(Plant& plant, const SimulationSetup& setup, const SimulationOptions& o,
-              SimulationResult& result) {
-  const auto start = std::chrono::steady_clock::now();
-  const Timing timing = make_timing(o);
-  const Ranges ranges = make_ranges(setup, o);
-  const Signals signals = make_signals(o);
-  const double T = o.spec.sample_time_s, h = timing.sub_step_s;
-  const double tau = setup.controller.actuator_time_constant_s;
-  const double sub_step_decay = tau > 0.0 ? std::exp(-h / tau) : 0.0;
-  const double trim_alpha = setup.trim.alpha_rad;
-  const double alpha_limit = setup.plant.limits.alpha_limit_rad;
-
-  result.scenario = o.spec.scenario;
-  result.trim = make_trim_reference(setup);
-  TimeHistory& hist = result.history;
-  hist.clear();
-  hist.reserve(static_cast<std::size_t>(timing.samples) + 1);
+// What one run has seen so far: the summary's peaks and counts, and the counts its fractions
+// are made of.
+struct LoopTally {
   SimulationSummary summary;
-  summary.sub_step_s = h;
-
-  const Eigen::Vector4d dx0 = initial_perturbation(o);
-  plant.reset(dx0);
-  SampledController controller(setup, o, ranges);
-  controller.reset(dx0, signals.theta_ref(0.0));
-
-  int at_limit_steps = 0, rate_limited_steps = 0;
-  int command_saturated = 0, integrator_stopped = 0, throttle_saturated = 0;
-  bool running = true;
-  double end_time = 0.0;
-  for (int k = 0; k <= timing.samples && running; ++k) {
-    const double t = k * T;
-    const Eigen::Vector4d dx = plant.perturbation();
-    const double theta_ref = signals.theta_ref(t);
-    const Command c = controller.update(dx, theta_ref, signals.doublet(t));
-    const double elevator = plant.elevator();
-    hist.t.push_back(t);
-    hist.V.push_back(dx[kV]);
-    hist.alpha.push_back(dx[kAlpha]);
-    hist.q.push_back(dx[kQ]);
-    hist.theta.push_back(dx[kTheta]);
-    hist.elevator.push_back(elevator);
-    hist.elevator_command.push_back(c.elevator);
-    hist.throttle.push_back(c.throttle);
-    hist.nz.push_back(plant.nz(c.throttle, t));
-    hist.theta_ref.push_back(theta_ref);
-    hist.alpha_gust.push_back(plant.alpha_gust(t));
-    summary.max_abs_alpha_rad =
-        std::max(summary.max_abs_alpha_rad, std::abs(trim_alpha + dx[kAlpha]));
-    summary.peak_elevator_rad = std::max(summary.peak_elevator_rad, std::abs(elevator));
-    summary.peak_abs_elevator_rad =
-        std::max(summary.peak_abs_elevator_rad, std::abs(setup.trim.elevator_rad + elevator));
-    end_time = t;
-    if (k == timing.samples) break;
-    ++summary.samples;
-    command_saturated += c.elevator_saturated;
-    integrator_stopped += c.integration_stopped;
-    throttle_saturated += c.throttle_saturated;
-    if constexpr (std::is_same_v<Plant, LinearPlant>) {
-      // A period in which no limit can bind (the first-order actuator approaches a command
-      // inside its travel monotonically, fastest at the start) and no gust acts is one exact
-      // step: the composed sub-steps.
-      const double gap = std::abs(c.elevator - plant.elevator());
-      const bool free_actuator =
-          tau > 0.0 ? gap <= ranges.rate * tau : (gap == 0.0 || std::isinf(ranges.rate));
-      const bool calm = signals.scenario != Scenario::vertical_gust ||
-                        t + T < signals.event_time_s ||
-                        t > signals.event_time_s + signals.gust_duration_s;
-      if (free_actuator && calm) {
-        const double start_position = plant.elevator();
-        summary.integration_steps += timing.sub_steps;
-        summary.peak_elevator_rate_rad_s = std::max(
-            summary.peak_elevator_rate_rad_s, tau > 0.0 ? gap / tau : (gap > 0.0 ? kInf : 0.0));
-        double distance = c.elevator - start_position;
-        for (int j = 0; j < timing.sub_steps; ++j) {
-          distance *= tau > 0.0 ? sub_step_decay : 0.0;
-          const double end = c.elevator - distance;
-          at_limit_steps += (end <= ranges.elevator_lo + kAtLimitTolerance_rad ||
-                             end >= ranges.elevator_hi - kAtLimitTolerance_rad);
-        }
-        if (!plant.step_sample(c.elevator, c.throttle)) {
-          running = false;
-          end_time = t + T;
-        }
-        summary.max_abs_alpha_rad = std::max(summary.max_abs_alpha_rad,
-                                             std::abs(trim_alpha + plant.perturbation()[kAlpha]));
-        continue;
-      }
-    }
-    for (int j = 0; j < timing.sub_steps; ++j) {
-      const double ts = t + j * h;
-      const ActuatorStep act = actuator_step(plant.elevator(), c.elevator, h, tau, ranges.rate,
-                                             ranges.elevator_lo, ranges.elevator_hi);
-      ++summary.integration_steps;
-      summary.peak_elevator_rate_rad_s = std::max(summary.peak_elevator_rate_rad_s, act.peak_rate);
-      rate_limited_steps += act.rate_limited;
-      at_limit_steps += (act.end <= ranges.elevator_lo + kAtLimitTolerance_rad ||
-                         act.end >= ranges.elevator_hi - kAtLimitTolerance_rad);
-      if (!plant.step(c.elevator, c.throttle, ts, h, act)) {
-        running = false;
-        end_time = ts + h;
-        break;
-      }
-      const double alpha_now = std::abs(trim_alpha + plant.perturbation()[kAlpha]);
-      summary.max_abs_alpha_rad = std::max(summary.max_abs_alpha_rad, alpha_now);
-    }
+  int at_limit_steps = 0, rate_limited_steps = 0;                             ///< sub-steps
+  int command_saturated = 0, integrator_stopped = 0, throttle_saturated = 0;  ///< samples
+  /// A sub-step whose actuator position ends within kAtLimitTolerance_rad of its travel.
+  void count_at_limit(double end, const ElevatorActuator& actuator) {
+    at_limit_steps += (end <= actuator.min_rad + kAtLimitTolerance_rad ||
+                       end >= actuator.max_rad - kAtLimitTolerance_rad);
   }
+  void include_alpha(double alpha_rad) {
+    summary.max_abs_alpha_rad = std::max(summary.max_abs_alpha_rad, std::abs(alpha_rad));
+  }
+};
+
+// The sampled instant t_k into the history: the state, the elevator and the commands.
+template <class Plant>
+void record_instant(TimeHistory& hist, LoopTally& tally, const Plant& plant,
+                    const SimulationSetup& setup, double t, const Eigen::Vector4d& dx,
+                    const Command& c, double theta_ref) {
+  const double elevator = plant.elevator();
+  hist.t.push_back(t);
+  hist.V.push_back(dx[kV]);
+  hist.alpha.push_back(dx[kAlpha]);
+  hist.q.push_back(dx[kQ]);
+  hist.theta.push_back(dx[kTheta]);
+  hist.elevator.push_back(elevator);
+  hist.elevator_command.push_back(c.elevator);
+  hist.throttle.push_back(c.throttle);
+  hist.nz.push_back(plant.nz(c.throttle, t));
+  hist.theta_ref.push_back(theta_ref);
+  hist.alpha_gust.push_back(plant.alpha_gust(t));
+  SimulationSummary& summary = tally.summary;
+  tally.include_alpha(setup.trim.alpha_rad + dx[kAlpha]);
+  summary.peak_elevator_rad = std::max(summary.peak_elevator_rad, std::abs(elevator));
+  summary.peak_abs_elevator_rad =
+      std::max(summary.peak_abs_elevator_rad, std::abs(setup.trim.elevator_rad + elevator));
+}
+
+// The linear plant over a period in which no limit can bind (the first-order actuator
+// approaches a command inside its travel monotonically, fastest at the start) and no gust
+// acts: one exact step, the composed sub-steps. False when the period does not qualify.
+bool fly_period_exactly(LinearPlant& plant, LoopTally& tally, const Timing& timing,
+                        const ElevatorActuator& actuator, const Signals& signals, double t,
+                        double T, const Command& c, double trim_alpha, bool& finite) {
+  const double tau = actuator.time_constant_s;
+  const double gap = std::abs(c.elevator - plant.elevator());
+  const bool free_actuator = tau > 0.0 ? gap <= actuator.rate_limit_rad_s * tau
+                                       : (gap == 0.0 || std::isinf(actuator.rate_limit_rad_s));
+  const bool calm = signals.scenario != Scenario::vertical_gust || t + T < signals.event_time_s ||
+                    t > signals.event_time_s + signals.gust_duration_s;
+  if (!free_actuator || !calm) return false;
+  SimulationSummary& summary = tally.summary;
+  summary.integration_steps += timing.sub_steps;
+  summary.peak_elevator_rate_rad_s =
+      std::max(summary.peak_elevator_rate_rad_s, tau > 0.0 ? gap / tau : (gap > 0.0 ? kInf : 0.0));
+  // The actuator position after each sub-step: cmd - (cmd - de0) exp(-j h / tau).
+  const double sub_step_decay = tau > 0.0 ? std::exp(-timing.sub_step_s / tau) : 0.0;
+  double distance = c.elevator - plant.elevator();
+  for (int j = 0; j < timing.sub_steps; ++j) {
+    distance *= sub_step_decay;
+    tally.count_at_limit(c.elevator - distance, actuator);
+  }
+  finite = plant.step_sample(c.elevator, c.throttle);
+  tally.include_alpha(trim_alpha + plant.perturbation()[kAlpha]);
+  return true;
+}
+
+// The plant over [t, t + T) in sub-steps through the actuator; false (with the end time
+// set) when the plant left its valid region.
+template <class Plant>
+bool fly_sub_steps(Plant& plant, LoopTally& tally, const Timing& timing,
+                   const ElevatorActuator& actuator, double t, const Command& c, double trim_alpha,
+                   double& end_time) {
+  const double h = timing.sub_step_s;
+  for (int j = 0; j < timing.sub_steps; ++j) {
+    const double ts = t + j * h;
+    const ActuatorStep act = actuator_step(actuator, plant.elevator(), c.elevator, h);
+    SimulationSummary& summary = tally.summary;
+    ++summary.integration_steps;
+    summary.peak_elevator_rate_rad_s = std::max(summary.peak_elevator_rate_rad_s, act.peak_rate);
+    tally.rate_limited_steps += act.rate_limited;
+    tally.count_at_limit(act.end, actuator);
+    if (!plant.step(c.elevator, c.throttle, ts, h, act)) {
+      end_time = ts + h;
+      return false;
+    }
+    tally.include_alpha(trim_alpha + plant.perturbation()[kAlpha]);
+  }
+  return true;
+}
+
+// The summary's status, message and fractions once the loop has ended.
+template <class Plant>
+SimulationSummary finished_summary(const Plant& plant, LoopTally tally, bool running,
+                                   double end_time, const SimulationOptions& o,
+                                   double alpha_limit_rad) {
+  SimulationSummary summary = std::move(tally.summary);
   if constexpr (std::is_same_v<Plant, NonlinearPlant>) {
     summary.status = plant.status;
     summary.message = plant.message;
@@ -635,17 +551,75 @@ void run_loop(Plant& plant, const SimulationSetup& setup, const SimulationOption
     summary.message = "completed " + six_digits(o.spec.duration_s) + " s";
   }
   summary.end_time_s = end_time;
-  summary.alpha_beyond_validity = summary.max_abs_alpha_rad > alpha_limit;
+  summary.alpha_beyond_validity = summary.max_abs_alpha_rad > alpha_limit_rad;
   const double steps = std::max(1, summary.integration_steps);
   const double samples = std::max(1, summary.samples);
-  summary.elevator_at_limit_fraction = at_limit_steps / steps;
-  summary.elevator_rate_limited_fraction = rate_limited_steps / steps;
-  summary.elevator_command_saturated_fraction = command_saturated / samples;
-  summary.integrator_stopped_fraction = integrator_stopped / samples;
-  summary.throttle_saturated_fraction = throttle_saturated / samples;
-  summary.wall_time_s =
+  summary.elevator_at_limit_fraction = tally.at_limit_steps / steps;
+  summary.elevator_rate_limited_fraction = tally.rate_limited_steps / steps;
+  summary.elevator_command_saturated_fraction = tally.command_saturated / samples;
+  summary.integrator_stopped_fraction = tally.integrator_stopped / samples;
+  summary.throttle_saturated_fraction = tally.throttle_saturated / samples;
+  return summary;
+}
+
+// The sampled loop: at each t_k the controller samples the plant, the instant is recorded,
+// then the plant flies the period with the commands held.
+template <class Plant>
+void run_loop(Plant& plant, const SimulationSetup& setup, const SimulationOptions& o,
+              SimulationResult& result) {
+  const auto start = std::chrono::steady_clock::now();
+  const Timing timing = make_timing(o);
+  const Ranges ranges = make_ranges(setup, o);
+  const ElevatorActuator actuator{setup.controller.actuator_time_constant_s, ranges.rate,
+                                  ranges.elevator_lo, ranges.elevator_hi};
+  const Signals signals = make_signals(o);
+  const double T = o.spec.sample_time_s;
+  const double trim_alpha = setup.trim.alpha_rad;
+
+  result.scenario = o.spec.scenario;
+  result.trim = make_trim_reference(setup);
+  TimeHistory& hist = result.history;
+  hist.clear();
+  hist.reserve(static_cast<std::size_t>(timing.samples) + 1);
+  LoopTally tally;
+  tally.summary.sub_step_s = timing.sub_step_s;
+
+  const Eigen::Vector4d dx0 = initial_perturbation(o);
+  plant.reset(dx0);
+  SampledController controller(setup, o, ranges);
+  controller.reset(dx0, signals.theta_ref(0.0));
+
+  bool running = true;
+  double end_time = 0.0;
+  for (int k = 0; k <= timing.samples && running; ++k) {
+    const double t = k * T;
+    const Eigen::Vector4d dx = plant.perturbation();
+    const double theta_ref = signals.theta_ref(t);
+    const Command c = controller.update(dx, theta_ref, signals.doublet(t));
+    record_instant(hist, tally, plant, setup, t, dx, c, theta_ref);
+    end_time = t;
+    if (k == timing.samples) break;
+    ++tally.summary.samples;
+    tally.command_saturated += c.elevator_saturated;
+    tally.integrator_stopped += c.integration_stopped;
+    tally.throttle_saturated += c.throttle_saturated;
+    if constexpr (std::is_same_v<Plant, LinearPlant>) {
+      bool finite = true;
+      if (fly_period_exactly(plant, tally, timing, actuator, signals, t, T, c, trim_alpha,
+                             finite)) {
+        if (!finite) {
+          running = false;
+          end_time = t + T;
+        }
+        continue;
+      }
+    }
+    running = fly_sub_steps(plant, tally, timing, actuator, t, c, trim_alpha, end_time);
+  }
+  result.summary = finished_summary(plant, std::move(tally), running, end_time, o,
+                                    setup.plant.limits.alpha_limit_rad);
+  result.summary.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.summary = std::move(summary);
 }
 
 }  // namespace
@@ -824,93 +798,134 @@ SimulationResult simulate(const SimulationSetup& setup, const SimulationOptions&
                                      : simulate_nonlinear(setup, options);
 }
 
+namespace {
+
+// Where the controller's states sit in the sampled closed loop: after the plant's np states
+// (the aircraft, then the actuator), the pitch integrator, the speed integrator and the
+// prefilter, each present only when the law has it.
+struct SampledLoopLayout {
+  bool has_actuator = false, pid = false, auto_throttle = false, prefilter = false;
+  Eigen::Index np = 0, i_theta = 0, i_speed = 0, i_filter = 0, n = 0;
+};
+
+SampledLoopLayout sampled_loop_layout(const SimulationSetup& setup, Eigen::Index np) {
+  SampledLoopLayout l;
+  l.has_actuator = setup.controller.actuator_time_constant_s > 0.0;
+  l.pid = setup.controller.structure == ControllerStructure::pitch_attitude_pid;
+  l.auto_throttle = setup.controller.auto_throttle;
+  l.prefilter = l.pid && setup.gains.Tf_s > 0.0;
+  l.np = np;
+  l.i_theta = np;
+  l.i_speed = np + (l.pid ? 1 : 0);
+  l.i_filter = l.i_speed + (l.auto_throttle ? 1 : 0);
+  l.n = l.i_filter + (l.prefilter ? 1 : 0);
+  return l;
+}
+
+// The elevator command and the throttle as rows over the closed-loop state and the inputs
+// [theta_ref, V_ref].
+struct SampledLawRows {
+  Eigen::RowVectorXd command, throttle;
+  Eigen::RowVector2d command_in = Eigen::RowVector2d::Zero(),
+                     throttle_in = Eigen::RowVector2d::Zero();
+};
+
+SampledLawRows sampled_law_rows(const Gains& g, const SampledLoopLayout& l, double T) {
+  SampledLawRows r;
+  r.command = Eigen::RowVectorXd::Zero(l.n);
+  r.throttle = Eigen::RowVectorXd::Zero(l.n);
+  if (l.pid) {
+    // u = Kp (b r_f - theta) + Ki T (r_f - theta) + I(k-1) - Kd (q - c (r - r_f)/Tf),
+    // de_cmd = -u; r_f = r without the prefilter (then no c term).
+    const double kp = g.Kp + g.Ki * T;
+    r.command(kTheta) = kp;
+    r.command(kQ) = g.Kd;
+    r.command(l.i_theta) = -1.0;
+    if (l.prefilter) {
+      r.command(l.i_filter) = -(g.Kp * g.b + g.Ki * T) + g.Kd * g.c / g.Tf_s;
+      r.command_in(0) = -g.Kd * g.c / g.Tf_s;
+    } else {
+      r.command_in(0) = -(g.Kp * g.b + g.Ki * T);
+    }
+  } else {
+    r.command(kQ) = g.Kq;
+  }
+  if (l.auto_throttle) {
+    // dt = (Kp_V + Ki_V T)(V_ref - V) + J(k-1).
+    const double kv = g.Kp_V + g.Ki_V * T;
+    r.throttle(kV) = -kv;
+    r.throttle(l.i_speed) = 1.0;
+    r.throttle_in(1) = kv;
+  }
+  return r;
+}
+
+// The controller's own states: the integrators and the prefilter, rows of A and B (inputs
+// [theta_ref, V_ref]).
+void add_sampled_law_states(const Gains& g, const SampledLoopLayout& l, double T,
+                            Eigen::MatrixXd& A, Eigen::MatrixXd& B) {
+  if (l.pid) {
+    // I(k) = I(k-1) + Ki T (r_f - theta(k)).
+    A(l.i_theta, l.i_theta) = 1.0;
+    A(l.i_theta, kTheta) = -g.Ki * T;
+    if (l.prefilter) {
+      A(l.i_theta, l.i_filter) = g.Ki * T;
+    } else {
+      B(l.i_theta, 0) = g.Ki * T;
+    }
+  }
+  if (l.prefilter) {
+    // r_f(k+1) = phi r_f(k) + (1 - phi) r(k).
+    const double phi = std::exp(-T / g.Tf_s);
+    A(l.i_filter, l.i_filter) = phi;
+    B(l.i_filter, 0) = 1.0 - phi;
+  }
+  if (l.auto_throttle) {
+    // J(k) = J(k-1) + Ki_V T (V_ref - V(k)).
+    A(l.i_speed, l.i_speed) = 1.0;
+    A(l.i_speed, kV) = -g.Ki_V * T;
+    B(l.i_speed, 1) = g.Ki_V * T;
+  }
+}
+
+void name_sampled_loop(DiscreteStateSpace& d, const SampledLoopLayout& l) {
+  d.states = {"V", "alpha", "q", "theta"};
+  if (l.has_actuator) d.states.push_back("elevator");
+  if (l.pid) d.states.push_back("int_theta_error_times_Ki");
+  if (l.auto_throttle) d.states.push_back("int_speed_error_times_Ki_V");
+  if (l.prefilter) d.states.push_back("theta_ref_filtered");
+  d.inputs = {"theta_ref"};
+  if (l.auto_throttle) d.inputs.push_back("V_ref");
+  d.outputs = d.states;
+}
+
+}  // namespace
+
 DiscreteStateSpace sampled_closed_loop(const SimulationSetup& setup, double sample_time_s) {
-  const bool has_actuator = setup.controller.actuator_time_constant_s > 0.0;
-  const bool pid = setup.controller.structure == ControllerStructure::pitch_attitude_pid;
-  const bool auto_throttle = setup.controller.auto_throttle;
   Eigen::MatrixXd A, B;
-  if (has_actuator) {
+  if (setup.controller.actuator_time_constant_s > 0.0) {
     augmented_model(setup, A, B);
   } else {
     aircraft_model(setup, A, B);
   }
   const ZohMatrices plant = zoh_matrices(A, B.leftCols(2), sample_time_s);  // [de(_cmd), dt]
-  const Eigen::Index np = plant.Ad.rows();
-  const Gains& g = setup.gains;
-  const bool prefilter = pid && g.Tf_s > 0.0;
-  const Eigen::Index i_theta = np, i_speed = np + (pid ? 1 : 0);
-  const Eigen::Index i_filter = i_speed + (auto_throttle ? 1 : 0);
-  const Eigen::Index n = i_filter + (prefilter ? 1 : 0);
+  const SampledLoopLayout l = sampled_loop_layout(setup, plant.Ad.rows());
   const double T = sample_time_s;
-
-  // Command and throttle as rows over the closed-loop state and the inputs [theta_ref, V_ref].
-  Eigen::RowVectorXd command = Eigen::RowVectorXd::Zero(n), throttle = Eigen::RowVectorXd::Zero(n);
-  Eigen::RowVector2d command_in = Eigen::RowVector2d::Zero(),
-                     throttle_in = Eigen::RowVector2d::Zero();
-  if (pid) {
-    // u = Kp (b r_f - theta) + Ki T (r_f - theta) + I(k-1) - Kd (q - c (r - r_f)/Tf),
-    // de_cmd = -u; r_f = r without the prefilter (then no c term).
-    const double kp = g.Kp + g.Ki * T;
-    command(kTheta) = kp;
-    command(kQ) = g.Kd;
-    command(i_theta) = -1.0;
-    if (prefilter) {
-      command(i_filter) = -(g.Kp * g.b + g.Ki * T) + g.Kd * g.c / g.Tf_s;
-      command_in(0) = -g.Kd * g.c / g.Tf_s;
-    } else {
-      command_in(0) = -(g.Kp * g.b + g.Ki * T);
-    }
-  } else {
-    command(kQ) = g.Kq;
-  }
-  if (auto_throttle) {
-    // dt = (Kp_V + Ki_V T)(V_ref - V) + J(k-1).
-    const double kv = g.Kp_V + g.Ki_V * T;
-    throttle(kV) = -kv;
-    throttle(i_speed) = 1.0;
-    throttle_in(1) = kv;
-  }
+  const SampledLawRows law = sampled_law_rows(setup.gains, l, T);
 
   DiscreteStateSpace d;
   d.sample_time_s = T;
-  d.A = Eigen::MatrixXd::Zero(n, n);
-  const Eigen::Index m = auto_throttle ? 2 : 1;
-  Eigen::MatrixXd Bfull = Eigen::MatrixXd::Zero(n, 2);
-  d.A.topLeftCorner(np, np) = plant.Ad;
-  d.A.topRows(np) += plant.Bd.col(0) * command + plant.Bd.col(1) * throttle;
-  Bfull.topRows(np) = plant.Bd.col(0) * command_in + plant.Bd.col(1) * throttle_in;
-  if (pid) {
-    // I(k) = I(k-1) + Ki T (r_f - theta(k)).
-    d.A(i_theta, i_theta) = 1.0;
-    d.A(i_theta, kTheta) = -g.Ki * T;
-    if (prefilter) {
-      d.A(i_theta, i_filter) = g.Ki * T;
-    } else {
-      Bfull(i_theta, 0) = g.Ki * T;
-    }
-  }
-  if (prefilter) {
-    // r_f(k+1) = phi r_f(k) + (1 - phi) r(k).
-    const double phi = std::exp(-T / g.Tf_s);
-    d.A(i_filter, i_filter) = phi;
-    Bfull(i_filter, 0) = 1.0 - phi;
-  }
-  if (auto_throttle) {
-    d.A(i_speed, i_speed) = 1.0;
-    d.A(i_speed, kV) = -g.Ki_V * T;
-    Bfull(i_speed, 1) = g.Ki_V * T;
-  }
+  d.A = Eigen::MatrixXd::Zero(l.n, l.n);
+  const Eigen::Index m = l.auto_throttle ? 2 : 1;
+  Eigen::MatrixXd Bfull = Eigen::MatrixXd::Zero(l.n, 2);
+  d.A.topLeftCorner(l.np, l.np) = plant.Ad;
+  d.A.topRows(l.np) += plant.Bd.col(0) * law.command + plant.Bd.col(1) * law.throttle;
+  Bfull.topRows(l.np) = plant.Bd.col(0) * law.command_in + plant.Bd.col(1) * law.throttle_in;
+  add_sampled_law_states(setup.gains, l, T, d.A, Bfull);
   d.B = Bfull.leftCols(m);
-  d.C = Eigen::MatrixXd::Identity(n, n);
-  d.D = Eigen::MatrixXd::Zero(n, m);
-  d.states = {"V", "alpha", "q", "theta"};
-  if (has_actuator) d.states.push_back("elevator");
-  if (pid) d.states.push_back("int_theta_error_times_Ki");
-  if (auto_throttle) d.states.push_back("int_speed_error_times_Ki_V");
-  if (prefilter) d.states.push_back("theta_ref_filtered");
-  d.inputs = {"theta_ref"};
-  if (auto_throttle) d.inputs.push_back("V_ref");
-  d.outputs = d.states;
+  d.C = Eigen::MatrixXd::Identity(l.n, l.n);
+  d.D = Eigen::MatrixXd::Zero(l.n, m);
+  name_sampled_loop(d, l);
   return d;
 }
 
