@@ -160,8 +160,11 @@ void write_mat_file(const std::string& path, const MatContents& contents) {
   }
 }
 
-MatContents schedule_mat_contents(const ScheduleResult& result) {
-  MatContents m;
+namespace {
+
+// The grid: its axes, the scheduled quantities, the verdicts and trims per point, and the
+// open- and closed-loop matrices stacked over (V, h). Returns the scheduled names.
+std::vector<std::string> add_schedule_grid(MatContents& m, const ScheduleResult& result) {
   const std::size_t nv = result.speeds_m_s.size(), nh = result.altitudes_m.size();
   const auto grid = [&](const auto& value) {
     std::vector<double> data;
@@ -202,7 +205,12 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
     m.add("closed_loop_states", p.closed_loop_states);
     break;
   }
+  return names;
+}
 
+// The schedule fit's coefficients, bounds and errors (when it succeeded).
+void add_schedule_fit(MatContents& m, const ScheduleResult& result,
+                      const std::vector<std::string>& names) {
   const ScheduleFit& fit = result.fit;
   if (fit.ok) {
     const std::size_t nq = fit.surfaces.size(), nt = fit.terms.size();
@@ -222,7 +230,10 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
     m.add("fit_normalisation", {1, 4},
           {fit.speed_offset_m_s, fit.speed_scale_m_s, fit.altitude_offset_m, fit.altitude_scale_m});
   }
+}
 
+// The off-grid verification points (when it ran).
+void add_schedule_verification(MatContents& m, const ScheduleResult& result) {
   const Verification& v = result.verification;
   if (v.ran) {
     const std::size_t n = v.points.size();
@@ -236,7 +247,10 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
     m.add("verification_columns",
           std::vector<std::string>{"speed_m_s", "altitude_m", "level", "margin", "feasible"});
   }
+}
 
+// The transition's time history, a column per series and scheduled gain (when it ran).
+void add_schedule_transition(MatContents& m, const ScheduleResult& result) {
   const TransitionResult& t = result.transition;
   if (t.ran && t.history.size() > 0) {
     const TransitionHistory& h = t.history;
@@ -257,6 +271,16 @@ MatContents schedule_mat_contents(const ScheduleResult& result) {
     m.add("transition", {rows, cols}, std::move(data));
     m.add("transition_columns", columns);
   }
+}
+
+}  // namespace
+
+MatContents schedule_mat_contents(const ScheduleResult& result) {
+  MatContents m;
+  const std::vector<std::string> names = add_schedule_grid(m, result);
+  add_schedule_fit(m, result, names);
+  add_schedule_verification(m, result);
+  add_schedule_transition(m, result);
   return m;
 }
 

@@ -39,59 +39,66 @@ std::array<T, 3> steady_residual(const PlantParameters& plant, const OperatingPo
   return {r[0], r[1], r[2]};
 }
 
-}  // namespace
+// The unknowns of the steady equations.
+struct TrimUnknowns {
+  double alpha_rad = 0.0, elevator_rad = 0.0, throttle = 0.0;
+};
 
-TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& point,
-                         const TrimOptions& options) {
-  TrimResult result;
-  const double weight = plant.aircraft.mass_kg * kGravity_m_s2;
-  const double V = point.speed_m_s;
-  const double dynamic_pressure = 0.5 * point.density_kg_m3 * V * V;
-  const double qs = dynamic_pressure * plant.aircraft.wing_area_m2;
+// Newton's start: the CL and Cm equations solved linearly without elevator-lift coupling for
+// CL = cl_needed, the throttle from the polar's drag plus the weight's component on the path.
+TrimUnknowns linear_trim_start(const PlantParameters& plant, const OperatingPoint& point,
+                               double cl_needed, double qs, double weight) {
   const auto& a = plant.aero;
   const auto& d = plant.derivatives;
-
-  // Lift needed with thrust neglected: a first check and the Newton start.
-  const double cl_needed = weight * std::cos(point.flight_path_rad) / qs;
-  if (cl_needed > plant.limits.cl_max) {
-    result.failure = TrimFailure::cl_limit;
-    result.message = format(
-        "trim infeasible: level/climbing flight at %.4g m/s needs CL = %.3f, beyond "
-        "cl_max = %.3f (dynamic pressure %.1f Pa)",
-        V, cl_needed, plant.limits.cl_max, dynamic_pressure);
-    result.trim.CL = cl_needed;
-    return result;
-  }
-  // Linear start: CL and Cm equations without elevator-lift coupling, drag from the polar.
   const double det = a.CL_alpha * d.Cmde - d.CLde * a.Cm_alpha;
-  double alpha = 0.0, elevator = 0.0;
+  TrimUnknowns z;
   if (std::abs(det) > 1e-12) {
-    alpha = ((cl_needed - a.CL0) * d.Cmde + d.CLde * a.Cm0) / det;
-    elevator = (-a.Cm0 * a.CL_alpha - a.Cm_alpha * (cl_needed - a.CL0)) / det;
+    z.alpha_rad = ((cl_needed - a.CL0) * d.Cmde + d.CLde * a.Cm0) / det;
+    z.elevator_rad = (-a.Cm0 * a.CL_alpha - a.Cm_alpha * (cl_needed - a.CL0)) / det;
   }
-  const double thrust_unit = plant.propulsion.kind == PropulsionKind::fixed_thrust
-                                 ? plant.propulsion.max_thrust_N
-                                 : plant.propulsion.efficiency * plant.propulsion.max_power_W / V;
+  const double thrust_unit =
+      plant.propulsion.kind == PropulsionKind::fixed_thrust
+          ? plant.propulsion.max_thrust_N
+          : plant.propulsion.efficiency * plant.propulsion.max_power_W / point.speed_m_s;
+  const double alpha = z.alpha_rad;
   const double drag_guess = qs * (a.CD0 + a.CD_alpha * alpha + a.CD_alpha2 * alpha * alpha);
-  double throttle = (drag_guess + weight * std::sin(point.flight_path_rad)) / thrust_unit;
+  z.throttle = (drag_guess + weight * std::sin(point.flight_path_rad)) / thrust_unit;
+  return z;
+}
 
+// Where Newton's iteration ended.
+struct NewtonTrim {
+  TrimUnknowns z;
+  bool converged = false;
+  double residual_norm = 0.0;  ///< max |F_i|, N (infinite when F was not finite)
+  int iterations = 0;
+};
+
+// Newton on F(z) = 0 with the Jacobian by forward-mode AD, from `start`; converged when
+// max |F_i| <= tolerance * weight (or at the round-off floor), steps damped to at most 0.2 rad
+// of alpha and 0.3 rad of elevator.
+NewtonTrim newton_trim(const PlantParameters& plant, const OperatingPoint& point,
+                       const TrimUnknowns& start, const TrimOptions& options, double weight) {
+  NewtonTrim n;
+  n.z = start;
+  double& alpha = n.z.alpha_rad;
+  double& elevator = n.z.elevator_rad;
+  double& throttle = n.z.throttle;
   const double sin_gamma = std::sin(point.flight_path_rad),
                cos_gamma = std::cos(point.flight_path_rad);
-  bool converged = false;
-  double residual_norm = 0.0;
   // Records the residual's size; true when Newton must stop here: the residual is not finite
   // (residual_norm = infinity) or within the tolerance (converged).
   const auto settled = [&](double f0, double f1, double f2) {
     if (!std::isfinite(f0) || !std::isfinite(f1) || !std::isfinite(f2)) {
-      residual_norm = std::numeric_limits<double>::infinity();
+      n.residual_norm = std::numeric_limits<double>::infinity();
       return true;
     }
-    residual_norm = std::max({std::abs(f0), std::abs(f1), std::abs(f2)});
-    converged = residual_norm <= options.tolerance * weight;
-    return converged;
+    n.residual_norm = std::max({std::abs(f0), std::abs(f1), std::abs(f2)});
+    n.converged = n.residual_norm <= options.tolerance * weight;
+    return n.converged;
   };
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
-    result.iterations = iteration + 1;
+    n.iterations = iteration + 1;
     if (iteration > 0) {
       // After a step, the residual alone (plain doubles) decides whether to stop; its
       // Jacobian is formed only when another step is needed.
@@ -112,8 +119,8 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
     const Eigen::Vector3d step = -(J.inverse() * F);
     if (!step.allFinite()) break;
     // At the round-off floor the step vanishes before the residual reaches the tolerance.
-    if (step.cwiseAbs().maxCoeff() < 1e-14 && residual_norm <= 1e-9 * weight) {
-      converged = true;
+    if (step.cwiseAbs().maxCoeff() < 1e-14 && n.residual_norm <= 1e-9 * weight) {
+      n.converged = true;
       break;
     }
     // Damp steps that would leave the physically sensible region.
@@ -124,49 +131,82 @@ TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& poi
     elevator += scale * step[1];
     throttle += scale * step[2];
   }
+  return n;
+}
+
+// The converged trim against the limits: CL, alpha (validity), elevator and throttle, the
+// first one passed named in the result.
+void check_trim_limits(const TrimLimits& limits, TrimResult& result) {
+  const Trim& t = result.trim;
+  if (t.CL > limits.cl_max) {
+    result.failure = TrimFailure::cl_limit;
+    result.message =
+        format("trim infeasible: needs CL = %.3f, beyond cl_max = %.3f", t.CL, limits.cl_max);
+  } else if (std::abs(t.alpha_rad) > limits.alpha_limit_rad) {
+    result.failure = TrimFailure::alpha_limit;
+    result.message =
+        format("trim infeasible: needs alpha = %.2f deg, beyond the validity limit of +-%.2f deg",
+               rad_to_deg(t.alpha_rad), rad_to_deg(limits.alpha_limit_rad));
+  } else if (std::abs(t.elevator_rad) > limits.elevator_limit_rad) {
+    result.failure = TrimFailure::elevator_limit;
+    result.message =
+        format("trim infeasible: needs elevator = %.2f deg, beyond its limit of +-%.2f deg",
+               rad_to_deg(t.elevator_rad), rad_to_deg(limits.elevator_limit_rad));
+  } else if (t.throttle < limits.throttle_min || t.throttle > limits.throttle_max) {
+    result.failure = TrimFailure::throttle_limit;
+    result.message =
+        format("trim infeasible: needs throttle = %.3f (thrust %.1f N), outside [%.1f, %.1f]",
+               t.throttle, t.thrust_N, limits.throttle_min, limits.throttle_max);
+  }
+}
+
+}  // namespace
+
+TrimResult trim_aircraft(const PlantParameters& plant, const OperatingPoint& point,
+                         const TrimOptions& options) {
+  TrimResult result;
+  const double weight = plant.aircraft.mass_kg * kGravity_m_s2;
+  const double V = point.speed_m_s;
+  const double dynamic_pressure = 0.5 * point.density_kg_m3 * V * V;
+  const double qs = dynamic_pressure * plant.aircraft.wing_area_m2;
+
+  // Lift needed with thrust neglected: a first check and the Newton start.
+  const double cl_needed = weight * std::cos(point.flight_path_rad) / qs;
+  if (cl_needed > plant.limits.cl_max) {
+    result.failure = TrimFailure::cl_limit;
+    result.message = format(
+        "trim infeasible: level/climbing flight at %.4g m/s needs CL = %.3f, beyond "
+        "cl_max = %.3f (dynamic pressure %.1f Pa)",
+        V, cl_needed, plant.limits.cl_max, dynamic_pressure);
+    result.trim.CL = cl_needed;
+    return result;
+  }
+  const NewtonTrim n = newton_trim(
+      plant, point, linear_trim_start(plant, point, cl_needed, qs, weight), options, weight);
+  result.iterations = n.iterations;
   Trim& t = result.trim;
-  t.alpha_rad = alpha;
-  t.theta_rad = alpha + point.flight_path_rad;
-  t.elevator_rad = elevator;
-  t.throttle = throttle;
-  t.residual_norm = residual_norm;
-  const AeroForces<double> f =
-      aero_forces(plant, point.density_kg_m3, V, alpha, 0.0, 0.0, elevator, throttle, 0.0);
+  t.alpha_rad = n.z.alpha_rad;
+  t.theta_rad = n.z.alpha_rad + point.flight_path_rad;
+  t.elevator_rad = n.z.elevator_rad;
+  t.throttle = n.z.throttle;
+  t.residual_norm = n.residual_norm;
+  const AeroForces<double> f = aero_forces(plant, point.density_kg_m3, V, t.alpha_rad, 0.0, 0.0,
+                                           t.elevator_rad, t.throttle, 0.0);
   t.thrust_N = f.thrust_N;
   t.CL = f.CL;
   t.CD = f.CD;
   t.lift_N = f.lift_N;
   t.drag_N = f.drag_N;
 
-  if (!converged) {
+  if (!n.converged) {
     result.failure = TrimFailure::no_solution;
     result.message = format(
         "trim infeasible: no steady solution at %.4g m/s, %.0f m (Newton stopped after %.0f "
         "iterations with residual %.3g N)",
-        V, point.altitude_m, result.iterations, residual_norm);
+        V, point.altitude_m, result.iterations, n.residual_norm);
     return result;
   }
-  const auto& limits = plant.limits;
-  if (t.CL > limits.cl_max) {
-    result.failure = TrimFailure::cl_limit;
-    result.message =
-        format("trim infeasible: needs CL = %.3f, beyond cl_max = %.3f", t.CL, limits.cl_max);
-  } else if (std::abs(alpha) > limits.alpha_limit_rad) {
-    result.failure = TrimFailure::alpha_limit;
-    result.message =
-        format("trim infeasible: needs alpha = %.2f deg, beyond the validity limit of +-%.2f deg",
-               rad_to_deg(alpha), rad_to_deg(limits.alpha_limit_rad));
-  } else if (std::abs(elevator) > limits.elevator_limit_rad) {
-    result.failure = TrimFailure::elevator_limit;
-    result.message =
-        format("trim infeasible: needs elevator = %.2f deg, beyond its limit of +-%.2f deg",
-               rad_to_deg(elevator), rad_to_deg(limits.elevator_limit_rad));
-  } else if (throttle < limits.throttle_min || throttle > limits.throttle_max) {
-    result.failure = TrimFailure::throttle_limit;
-    result.message =
-        format("trim infeasible: needs throttle = %.3f (thrust %.1f N), outside [%.1f, %.1f]",
-               throttle, t.thrust_N, limits.throttle_min, limits.throttle_max);
-  }
+  check_trim_limits(plant.limits, result);
   return result;
 }
 
