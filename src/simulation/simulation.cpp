@@ -457,6 +457,26 @@ struct LoopTally {
   }
 };
 
+// What stays fixed over one run.
+struct LoopConstants {
+  Timing timing;
+  Ranges ranges;
+  ElevatorActuator actuator;  ///< perturbation travel
+  Signals signals;
+  double sample_time_s = 0.0;   ///< T
+  double trim_alpha_rad = 0.0;  ///< alpha at trim (max |alpha| is absolute)
+  double sub_step_decay = 0.0;  ///< exp(-h / tau); 0 without a lag
+};
+
+LoopConstants loop_constants(const SimulationSetup& setup, const SimulationOptions& o) {
+  LoopConstants k{make_timing(o),       make_ranges(setup, o), {}, make_signals(o),
+                  o.spec.sample_time_s, setup.trim.alpha_rad,  0.0};
+  const double tau = setup.controller.actuator_time_constant_s;
+  k.actuator = {tau, k.ranges.rate, k.ranges.elevator_lo, k.ranges.elevator_hi};
+  k.sub_step_decay = tau > 0.0 ? std::exp(-k.timing.sub_step_s / tau) : 0.0;
+  return k;
+}
+
 // The sampled instant t_k into the history: the state, the elevator and the commands.
 template <class Plant>
 void record_instant(TimeHistory& hist, LoopTally& tally, const Plant& plant,
@@ -484,40 +504,41 @@ void record_instant(TimeHistory& hist, LoopTally& tally, const Plant& plant,
 // The linear plant over a period in which no limit can bind (the first-order actuator
 // approaches a command inside its travel monotonically, fastest at the start) and no gust
 // acts: one exact step, the composed sub-steps. False when the period does not qualify.
-bool fly_period_exactly(LinearPlant& plant, LoopTally& tally, const Timing& timing,
-                        const ElevatorActuator& actuator, const Signals& signals, double t,
-                        double T, const Command& c, double trim_alpha, bool& finite) {
+bool fly_period_exactly(LinearPlant& plant, LoopTally& tally, const LoopConstants& k, double t,
+                        const Command& c, bool& finite) {
+  const ElevatorActuator& actuator = k.actuator;
+  const Signals& signals = k.signals;
   const double tau = actuator.time_constant_s;
   const double gap = std::abs(c.elevator - plant.elevator());
   const bool free_actuator = tau > 0.0 ? gap <= actuator.rate_limit_rad_s * tau
                                        : (gap == 0.0 || std::isinf(actuator.rate_limit_rad_s));
-  const bool calm = signals.scenario != Scenario::vertical_gust || t + T < signals.event_time_s ||
+  const bool calm = signals.scenario != Scenario::vertical_gust ||
+                    t + k.sample_time_s < signals.event_time_s ||
                     t > signals.event_time_s + signals.gust_duration_s;
   if (!free_actuator || !calm) return false;
   SimulationSummary& summary = tally.summary;
-  summary.integration_steps += timing.sub_steps;
+  summary.integration_steps += k.timing.sub_steps;
   summary.peak_elevator_rate_rad_s =
       std::max(summary.peak_elevator_rate_rad_s, tau > 0.0 ? gap / tau : (gap > 0.0 ? kInf : 0.0));
   // The actuator position after each sub-step: cmd - (cmd - de0) exp(-j h / tau).
-  const double sub_step_decay = tau > 0.0 ? std::exp(-timing.sub_step_s / tau) : 0.0;
   double distance = c.elevator - plant.elevator();
-  for (int j = 0; j < timing.sub_steps; ++j) {
-    distance *= sub_step_decay;
+  for (int j = 0; j < k.timing.sub_steps; ++j) {
+    distance *= k.sub_step_decay;
     tally.count_at_limit(c.elevator - distance, actuator);
   }
   finite = plant.step_sample(c.elevator, c.throttle);
-  tally.include_alpha(trim_alpha + plant.perturbation()[kAlpha]);
+  tally.include_alpha(k.trim_alpha_rad + plant.perturbation()[kAlpha]);
   return true;
 }
 
 // The plant over [t, t + T) in sub-steps through the actuator; false (with the end time
 // set) when the plant left its valid region.
 template <class Plant>
-bool fly_sub_steps(Plant& plant, LoopTally& tally, const Timing& timing,
-                   const ElevatorActuator& actuator, double t, const Command& c, double trim_alpha,
-                   double& end_time) {
-  const double h = timing.sub_step_s;
-  for (int j = 0; j < timing.sub_steps; ++j) {
+bool fly_sub_steps(Plant& plant, LoopTally& tally, const LoopConstants& k, double t,
+                   const Command& c, double& end_time) {
+  const ElevatorActuator& actuator = k.actuator;
+  const double h = k.timing.sub_step_s;
+  for (int j = 0; j < k.timing.sub_steps; ++j) {
     const double ts = t + j * h;
     const ActuatorStep act = actuator_step(actuator, plant.elevator(), c.elevator, h);
     SimulationSummary& summary = tally.summary;
@@ -529,7 +550,7 @@ bool fly_sub_steps(Plant& plant, LoopTally& tally, const Timing& timing,
       end_time = ts + h;
       return false;
     }
-    tally.include_alpha(trim_alpha + plant.perturbation()[kAlpha]);
+    tally.include_alpha(k.trim_alpha_rad + plant.perturbation()[kAlpha]);
   }
   return true;
 }
@@ -568,13 +589,9 @@ template <class Plant>
 void run_loop(Plant& plant, const SimulationSetup& setup, const SimulationOptions& o,
               SimulationResult& result) {
   const auto start = std::chrono::steady_clock::now();
-  const Timing timing = make_timing(o);
-  const Ranges ranges = make_ranges(setup, o);
-  const ElevatorActuator actuator{setup.controller.actuator_time_constant_s, ranges.rate,
-                                  ranges.elevator_lo, ranges.elevator_hi};
-  const Signals signals = make_signals(o);
-  const double T = o.spec.sample_time_s;
-  const double trim_alpha = setup.trim.alpha_rad;
+  const LoopConstants k = loop_constants(setup, o);
+  const Timing& timing = k.timing;
+  const Signals& signals = k.signals;
 
   result.scenario = o.spec.scenario;
   result.trim = make_trim_reference(setup);
@@ -586,35 +603,34 @@ void run_loop(Plant& plant, const SimulationSetup& setup, const SimulationOption
 
   const Eigen::Vector4d dx0 = initial_perturbation(o);
   plant.reset(dx0);
-  SampledController controller(setup, o, ranges);
+  SampledController controller(setup, o, k.ranges);
   controller.reset(dx0, signals.theta_ref(0.0));
 
   bool running = true;
   double end_time = 0.0;
-  for (int k = 0; k <= timing.samples && running; ++k) {
-    const double t = k * T;
+  for (int sample = 0; sample <= timing.samples && running; ++sample) {
+    const double t = sample * k.sample_time_s;
     const Eigen::Vector4d dx = plant.perturbation();
     const double theta_ref = signals.theta_ref(t);
     const Command c = controller.update(dx, theta_ref, signals.doublet(t));
     record_instant(hist, tally, plant, setup, t, dx, c, theta_ref);
     end_time = t;
-    if (k == timing.samples) break;
+    if (sample == timing.samples) break;
     ++tally.summary.samples;
     tally.command_saturated += c.elevator_saturated;
     tally.integrator_stopped += c.integration_stopped;
     tally.throttle_saturated += c.throttle_saturated;
     if constexpr (std::is_same_v<Plant, LinearPlant>) {
       bool finite = true;
-      if (fly_period_exactly(plant, tally, timing, actuator, signals, t, T, c, trim_alpha,
-                             finite)) {
+      if (fly_period_exactly(plant, tally, k, t, c, finite)) {
         if (!finite) {
           running = false;
-          end_time = t + T;
+          end_time = t + k.sample_time_s;
         }
         continue;
       }
     }
-    running = fly_sub_steps(plant, tally, timing, actuator, t, c, trim_alpha, end_time);
+    running = fly_sub_steps(plant, tally, k, t, c, end_time);
   }
   result.summary = finished_summary(plant, std::move(tally), running, end_time, o,
                                     setup.plant.limits.alpha_limit_rad);
