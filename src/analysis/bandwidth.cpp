@@ -21,8 +21,14 @@ BandwidthBoundaries bandwidth_boundaries(FlightCategory category) {
   //   category C: Level 1 >= 2.5, <= 0.12; Level 2 >= 1.5, <= 0.20.
   // Where the sources differ: 1797A gives figures for categories A and C only; the quoted
   // tools apply the category C boundaries to category B, and some editions draw the
-  // category C Level 2 delay boundary at 0.17 s instead of 0.20 s. None of these values has
-  // been checked against the figure of the standard itself: confirmed = false for all.
+  // category C Level 2 delay boundary at 0.17 s instead of 0.20 s. NASA's OpenFlightAnalysis
+  // (BandwidthCrit.m, citing 1797A appendix A 4.2.1.2 section D and Hoh & Hodgkinson,
+  // AGARD-CP-333) digitises curved, not rectangular, category A boundaries: Level 1 from
+  // omega_BW 6.5 rad/s at tau_p 0 to about 8.8 rad/s at 0.06 s, Level 2 from 1.0 rad/s at
+  // tau_p 0.085 s to 3.4 rad/s at 0.15 s, itself marked "to check". A search of the stored
+  // public pages (December 2026) found the standard's text but not a legible copy of the
+  // figure: none of these values has been checked against the figure of the standard
+  // itself, so confirmed = false for all.
   constexpr std::string_view kSource =
       "MIL-STD-1797A 4.2.1.2 / MIL-HDBK-1797 pitch-attitude bandwidth figure (values as "
       "commonly quoted, unconfirmed against the standard)";

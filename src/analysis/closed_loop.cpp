@@ -587,6 +587,7 @@ CommandPath command_path(const AircraftLinearModel& aircraft, const ControllerSp
   if (controller.structure == ControllerStructure::pitch_attitude_pid) {
     path.b = closed.B.col(0);
     path.input = "theta_ref";
+    path.through_prefilter = a.prefilter_rate > 0.0;
   } else {
     path.b = -a.b;
     path.input = "delta_pilot";
@@ -647,10 +648,10 @@ CommandResponse theta_command_response(const Assembly& a, const LoopFactors<NP>&
 }
 
 // Modes, levels and margins of an assembled closed loop (A_closed = A_open + b K), with NP
-// plant states.
+// plant states; the command response too when `with_command` and tracking is required.
 template <int NP>
 ClosedLoopAnalysis analyze_plant(const Assembly& a, const OpenLoopResult& open,
-                                 const RequirementsSpec& requirements) {
+                                 const RequirementsSpec& requirements, bool with_command) {
   ClosedLoopAnalysis r;
   const LoopFactors<NP> factors = loop_factors<NP>(a);
   Polynomial N, D;
@@ -659,7 +660,7 @@ ClosedLoopAnalysis analyze_plant(const Assembly& a, const OpenLoopResult& open,
   r.qualities = assess_flying_qualities(r.modes, open.n_alpha_g_per_rad, requirements.category,
                                         requirements.aircraft_class);
   r.margins = margins_of_polynomials(N.data(), D.data(), factors.n);
-  if (requirements.command_response.any() && factors.integrator) {
+  if (with_command && requirements.command_response.any() && factors.integrator) {
     r.command = theta_command_response(a, factors, r.modes,
                                        requirements.command_response.settling_band_pct);
   }
@@ -667,9 +668,9 @@ ClosedLoopAnalysis analyze_plant(const Assembly& a, const OpenLoopResult& open,
 }
 
 ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
-                           const RequirementsSpec& requirements) {
-  return a.layout.int_speed_error >= 0 ? analyze_plant<5>(a, open, requirements)
-                                       : analyze_plant<4>(a, open, requirements);
+                           const RequirementsSpec& requirements, bool with_command) {
+  return a.layout.int_speed_error >= 0 ? analyze_plant<5>(a, open, requirements, with_command)
+                                       : analyze_plant<4>(a, open, requirements, with_command);
 }
 
 }  // namespace
@@ -677,14 +678,15 @@ ClosedLoopAnalysis analyze(const Assembly& a, const OpenLoopResult& open,
 ClosedLoopAnalysis analyze_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
                                        const Gains& gains, const RequirementsSpec& requirements) {
   assert(open.ok());
-  return analyze(assemble(open.model, controller, gains), open, requirements);
+  return analyze(assemble(open.model, controller, gains), open, requirements, true);
 }
 
 ClosedLoopResult evaluate_closed_loop(const OpenLoopResult& open, const ControllerSpec& controller,
                                       const Gains& gains, const RequirementsSpec& requirements) {
   assert(open.ok());
   const Assembly a = assemble(open.model, controller, gains);
-  ClosedLoopAnalysis analysis = analyze(a, open, requirements);
+  // The command response once, below, from the eigen-decomposition (with the elevator).
+  ClosedLoopAnalysis analysis = analyze(a, open, requirements, false);
   ClosedLoopResult r;
   r.system = system_of(a);
   r.modes = analysis.modes;

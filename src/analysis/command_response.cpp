@@ -92,31 +92,6 @@ Exponentials exponentials(const ExponentialSum& s, double t) {
   return e;
 }
 
-// The time after which the envelope sum_i a_i exp(Re p_i t) (a_i = |c_i|, >= |y(t) - final|)
-// stays below `level`. The envelope is convex and decreasing (all Re p < 0), so Newton from
-// below the root rises monotonically to it; the start is the largest single-term time
-// max_i ln(a_i / level) / -Re p_i (every term of the sum is positive).
-double envelope_time(const ExponentialSum& s, const std::array<double, kMaxExponentials>& a,
-                     double level) {
-  double t = 0.0;
-  for (int i = 0; i < s.count; ++i) {
-    if (a[i] > level) t = std::max(t, std::log(a[i] / level) / -s.poles[i].real());
-  }
-  for (int iteration = 0; iteration < 100; ++iteration) {
-    double f = -level, df = 0.0;
-    for (int i = 0; i < s.count; ++i) {
-      const double term = a[i] * std::exp(s.poles[i].real() * t);
-      f += term;
-      df += term * s.poles[i].real();
-    }
-    if (f <= 0.0 || !(df < 0.0)) return t;
-    const double next = t - f / df;
-    if (next - t <= 1e-12 * std::max(1.0, t)) return next;
-    t = next;
-  }
-  return t;
-}
-
 // The value and slope of a function at both ends of a bracket [a, b] (fa, fb of opposite
 // signs).
 struct Bracket {
@@ -179,22 +154,39 @@ double polish_root(F f, const Bracket& x) {
   return t;
 }
 
-// The grid step of pole p while it is active: a quarter period of an oscillatory pole (at
-// most its time constant), the time constant of a real one.
+// The grid step of pole p while it is active: a quarter period pi / (2 |Im p|) of an
+// oscillatory pole (at most its time constant), the time constant of a real one. A step spans
+// at most one extremum of the oscillation, which lies within an eighth period of a sample.
 double pole_step(Complex p) {
   const double im = std::abs(p.imag());
-  return im > 1e-9 * std::abs(p) ? std::min(0.25 * M_PI / im, 1.0 / -p.real()) : 1.0 / std::abs(p);
+  return im > 1e-9 * std::abs(p) ? std::min(0.5 * M_PI / im, 1.0 / -p.real()) : 1.0 / std::abs(p);
 }
 
 // The grid step at time t: the smallest step of the poles still active (pole i until
-// active_until[i], when its term has decayed below kActiveAmplitude of its channel's scale).
+// active_until[i], when its term has decayed below kActiveAmplitude of its channel's scale);
+// with none active, the largest step (the slowest pole's).
 double grid_step(int n, const std::array<double, kMaxExponentials>& step,
                  const std::array<double, kMaxExponentials>& active_until, double t) {
-  double h = kInf;
+  double h = kInf, slowest = 0.0;
   for (int i = 0; i < n; ++i) {
     if (t < active_until[i]) h = std::min(h, step[i]);
+    slowest = std::max(slowest, step[i]);
   }
-  return h;
+  return std::isfinite(h) ? h : slowest;
+}
+
+// Whether the march has every figure. The envelope E(t) = sum_i envelope_i bounds
+// |theta - final| from t on. Below kEnvelopeFraction of the band nothing is left to find (an
+// overshoot smaller than the band is still found). Without the elevator channel it may stop
+// earlier: once the 90 % rise is past and E(t) is inside the band (no later exit) and below the
+// largest excess found (no later, higher peak).
+bool march_done(int n, const std::array<double, kMaxExponentials>& envelope, double band,
+                double peak_excess, bool rise_found, bool with_elevator) {
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) sum += envelope[i];
+  const double floor = kEnvelopeFraction * band;
+  if (sum <= floor) return true;
+  return rise_found && !with_elevator && sum <= band && sum <= peak_excess;
 }
 
 double clamp_margin(double m) { return std::clamp(m, -kMarginClamp, kMarginClamp); }
@@ -290,7 +282,6 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
                           : 0.0;
     step[i] = pole_step(theta.poles[i]);
   }
-  const double t_end = envelope_time(theta, magnitude, kEnvelopeFraction * band);
 
   Exponentials now;  // exp(p_i 0) = 1
   now.n = theta.count;
@@ -361,22 +352,30 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
   };
 
   // The march: `now` holds exp(p_i t), advanced in place by exp(p_i h); ya (theta and its
-  // first two derivatives) and ea (the elevator and three derivatives) at t.
+  // first two derivatives) and ea (the elevator and three derivatives) at t; envelope[i] =
+  // |c_i| exp(Re p_i t), whose sum bounds |theta - final| from t on (every Re p_i < 0).
   std::array<Complex, kMaxExponentials> multiplier{};
+  std::array<double, kMaxExponentials> envelope = magnitude, decay{};
   double h_used = 0.0;
   int steps = 0;
   std::array<double, 3> ya = y.all(now);
   std::array<double, 4> ea{};
   if (with_elevator) ea = e.all(now);
-  while (t < t_end && steps++ < kMaxSteps) {
-    // The last step may pass t_end (the envelope is below the band's fraction there): a full
-    // step keeps the multipliers.
-    const double h = std::min(grid_step(theta.count, step, active_until, t), std::max(t_end, 1e-9));
+  while (!march_done(theta.count, envelope, band, sign * (peak - yf), !std::isnan(t_high),
+                     with_elevator) &&
+         steps++ < kMaxSteps) {
+    const double h = grid_step(theta.count, step, active_until, t);
     if (h != h_used) {
-      for (int i = 0; i < theta.count; ++i) multiplier[i] = exp_of(theta.poles[i], h);
+      for (int i = 0; i < theta.count; ++i) {
+        multiplier[i] = exp_of(theta.poles[i], h);
+        decay[i] = std::sqrt(std::norm(multiplier[i]));  // exp(Re p h)
+      }
       h_used = h;
     }
-    for (int i = 0; i < theta.count; ++i) now.value[i] = times(now.value[i], multiplier[i]);
+    for (int i = 0; i < theta.count; ++i) {
+      now.value[i] = times(now.value[i], multiplier[i]);
+      envelope[i] *= decay[i];
+    }
     const double b = t + h;
     const std::array<double, 3> yb = y.all(now);
 
@@ -397,7 +396,9 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
     const bool may_peak =
         maximum &&
         std::max(sign * (ya[0] - yf), sign * (yb[0] - yf)) + 0.42 * deviation >= sign * (peak - yf);
-    const bool may_leave = deviation > 0.5 * band;
+    // Settling needs the split only when both samples lie inside the band: a sample outside
+    // already decides that theta is outside in this step (the entry is polished at the end).
+    const bool may_leave = deviation > 0.5 * band && deviation <= band;
     if ((ya[1] > 0.0) != (yb[1] > 0.0) && ya[1] != 0.0 && (may_peak || may_leave)) {
       const double tp = polish_root(theta_at(1), Bracket{t, ya[1], ya[2], b, yb[1], yb[2]});
       const double yp = y.at(0, exponentials(theta, tp));

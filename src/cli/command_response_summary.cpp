@@ -57,11 +57,13 @@ void print_command_response(std::ostream& out, const nlohmann::json& report) {
     const nlohmann::json& b = report["bandwidth"];
     const nlohmann::json& limits = b["boundaries"];
     out << format(
-        "\nBandwidth (theta/%s, MIL-STD-1797A 4.2.1.2%s): omega_BW %s rad/s (phase %s, "
+        "\nBandwidth (theta/%s%s, MIL-STD-1797A 4.2.1.2%s): omega_BW %s rad/s (phase %s, "
         "gain %s), omega_180 %s rad/s, tau_p %s s\n  -> Level %d (margin %s; Level 1: "
         ">= %.3g rad/s, <= %.3g s%s)\n",
-        b["input"].get<std::string>().c_str(), b["required"].get<bool>() ? ", required" : "",
-        cell(b["omega_bw_rad_s"], "%.3f").c_str(), cell(b["omega_bw_phase_rad_s"], "%.3f").c_str(),
+        b["input"].get<std::string>().c_str(),
+        b.value("through_prefilter", false) ? " through the command prefilter" : "",
+        b["required"].get<bool>() ? ", required" : "", cell(b["omega_bw_rad_s"], "%.3f").c_str(),
+        cell(b["omega_bw_phase_rad_s"], "%.3f").c_str(),
         cell(b["omega_bw_gain_rad_s"], "%.3f").c_str(), cell(b["omega_180_rad_s"], "%.3f").c_str(),
         cell(b["tau_p_s"], "%.4f").c_str(), b["level"].get<int>(),
         cell(b["margin"], "%+.2f").c_str(), limits["level1_min_bandwidth_rad_s"].get<double>(),

@@ -12,6 +12,8 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <nlopt.hpp>
 
@@ -920,108 +922,131 @@ std::string describe_point(const DesignPoint& p, const ControllerSpec& controlle
 std::string limiting_name(const CandidateEvaluation& e, const ClosedLoopResult& cl,
                           const DesignOptions& o);
 
-void explain_failure(DesignResult& r, const DesignOptions& o) {
+// The failed requirement's name and text, or nothing when this requirement is met.
+using FailureExplanation = std::optional<std::pair<std::string, std::string>>;
+using FailureCheck = FailureExplanation (*)(const DesignResult&, const DesignOptions&);
+
+FailureExplanation failed_trim(const DesignResult& r, const DesignOptions&) {
+  if (r.evaluation.trimmed) return std::nullopt;
+  return std::pair<std::string, std::string>{"trim", r.open_loop.trim.message};
+}
+
+FailureExplanation failed_stability(const DesignResult& r, const DesignOptions& o) {
   const CandidateEvaluation& e = r.evaluation;
-  if (!e.trimmed) {
-    r.failed_requirement = "trim";
-    r.failed_requirement_text = r.open_loop.trim.message;
-    return;
+  if (e.stable) return std::nullopt;
+  // |Re| below 1e-9 1/s is the rounding of a pole at s = 0: printed as 0.
+  std::string text =
+      format("every closed-loop eigenvalue with Re <= -%.4g 1/s; slowest Re = %.4g 1/s",
+             o.min_decay_rate_1_s, std::abs(e.max_real_part) < 1e-9 ? 0.0 : e.max_real_part);
+  // An integrator without gain is a closed-loop pole at s = 0 whatever the aircraft does.
+  const Gains& g = r.design.gains;
+  const bool pid = o.controller.structure == ControllerStructure::pitch_attitude_pid;
+  if ((pid && g.Ki == 0.0) || (o.controller.auto_throttle && g.Ki_V == 0.0)) {
+    text += std::string(": no integral gain (") + (pid && g.Ki == 0.0 ? "Ki" : "Ki_V") +
+            " = 0), so the controller's integrator is a pole at s = 0; the aircraft is not "
+            "unstable. Give a non-zero integral gain or design the gains";
   }
-  if (!e.stable) {
-    r.failed_requirement = "stability";
-    // |Re| below 1e-9 1/s is the rounding of a pole at s = 0: printed as 0.
-    r.failed_requirement_text =
-        format("every closed-loop eigenvalue with Re <= -%.4g 1/s; slowest Re = %.4g 1/s",
-               o.min_decay_rate_1_s, std::abs(e.max_real_part) < 1e-9 ? 0.0 : e.max_real_part);
-    // An integrator without gain is a closed-loop pole at s = 0 whatever the aircraft does.
-    const Gains& g = r.design.gains;
-    const bool pid = o.controller.structure == ControllerStructure::pitch_attitude_pid;
-    if ((pid && g.Ki == 0.0) || (o.controller.auto_throttle && g.Ki_V == 0.0)) {
-      r.failed_requirement_text +=
-          std::string(": no integral gain (") + (pid && g.Ki == 0.0 ? "Ki" : "Ki_V") +
-          " = 0), so the controller's integrator is a pole at s = 0; the aircraft is not "
-          "unstable. Give a non-zero integral gain or design the gains";
-    }
-    return;
+  return std::pair<std::string, std::string>{"stability", text};
+}
+
+FailureExplanation failed_level1(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.level1) return std::nullopt;
+  const QualityCheck* worst = nullptr;
+  for (const QualityCheck* c : r.closed_loop.qualities.required()) {
+    if (c->level > 1 && (!worst || c->margin < worst->margin)) worst = c;
   }
-  const FlyingQualities& q = r.closed_loop.qualities;
-  if (!e.level1) {
-    const QualityCheck* worst = nullptr;
-    for (const QualityCheck* c : q.required()) {
-      if (c->level > 1 && (!worst || c->margin < worst->margin)) worst = c;
-    }
-    if (worst) {
-      r.failed_requirement = std::string(worst->name);
-      r.failed_requirement_text =
-          worst->requirement() +
-          format("; best %.4g (Level %.0f)", worst->value, static_cast<double>(worst->level));
+  if (worst) {
+    return std::pair<std::string, std::string>{
+        std::string(worst->name),
+        worst->requirement() +
+            format("; best %.4g (Level %.0f)", worst->value, static_cast<double>(worst->level))};
+  }
+  if (!o.requirements.equivalent_system) return std::nullopt;
+  return std::pair<std::string, std::string>{
+      "equivalent_system",
+      format("Level 1 and a valid fit by the low-order equivalent system (requirements."
+             "equivalent_system); best LOES margin %.4g",
+             e.equivalent_system_margin)};
+}
+
+FailureExplanation failed_command_response(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.command_response_met) return std::nullopt;
+  const CommandResponseRequirement& q = o.requirements.command_response;
+  const CommandResponse& c = e.command;
+  int worst = 0;
+  for (int k = 1; k < kCommandMarginCount; ++k) {
+    if (e.command_margins[k] < e.command_margins[worst]) worst = k;
+  }
+  if (!c.reaches_command) {
+    return std::pair<std::string, std::string>{kCommandMarginNames[worst],
+                                               "theta never reaches the command (final value " +
+                                                   format("%.4g of the command)", c.final_value)};
+  }
+  const std::array<double, kCommandMarginCount> value = {c.settling_time_s, c.overshoot_pct,
+                                                         c.rise_time_s, c.steady_state_error_pct};
+  const std::array<std::optional<double>, kCommandMarginCount> limit = {
+      q.settling_time_s, q.overshoot_pct, q.rise_time_s, q.steady_state_error_pct};
+  const std::array<const char*, kCommandMarginCount> unit = {"s", "%", "s", "%"};
+  return std::pair<std::string, std::string>{
+      kCommandMarginNames[worst], std::string(kCommandMarginNames[worst]) +
+                                      " <= " + format("%.3g ", limit[worst].value_or(0.0)) +
+                                      unit[worst] + " (requirements.command_response); best " +
+                                      format("%.3g ", value[worst]) + unit[worst]};
+}
+
+FailureExplanation failed_response(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.response_met) return std::nullopt;
+  const ClosedLoopPoleRequirement& p = o.requirements.closed_loop_poles;
+  if (e.pole_margin < e.bandwidth_margin) {
+    return std::pair<std::string, std::string>{
+        "closed_loop_poles",
+        format("non-classical closed-loop poles (requirements.closed_loop_poles): zeta >= %.3g, "
+               "time constant <= %.3g s when carrying > %.3g of the theta response; best "
+               "margin %.3g",
+               p.min_zeta, p.max_time_constant_s, p.theta_share_limit, e.pole_margin)};
+  }
+  return std::pair<std::string, std::string>{
+      "bandwidth", format("pitch-attitude bandwidth and phase delay Level 1 (MIL-STD-1797A "
+                          "4.2.1.2); best margin %.3g",
+                          e.bandwidth_margin)};
+}
+
+FailureExplanation failed_loop_margins(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.loop_margins_met) return std::nullopt;
+  return std::pair<std::string, std::string>{
+      "loop_margins",
+      format("|GM| >= %.3g dB and |PM| >= %.3g deg at the elevator actuator input (MIL-F-9490D); "
+             "best GM %.3g dB, PM %.3g deg",
+             o.min_gain_margin_db, o.min_phase_margin_deg, e.gain_margin_db, e.phase_margin_deg)};
+}
+
+FailureExplanation failed_margin_floor(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.margin_floor_met) return std::nullopt;
+  return std::pair<std::string, std::string>{
+      "required_margin",
+      format("design margin >= %.3g (design.required_margin: the smallest normalised margin "
+             "over every requirement); best %.4g, limited by ",
+             o.required_margin, e.margin) +
+          limiting_name(e, r.closed_loop, o)};
+}
+
+// The requirements in the order the constraints are ranked: the first one failed is reported.
+constexpr std::array<FailureCheck, 7> kFailureChecks = {
+    failed_trim,     failed_stability,    failed_level1,      failed_command_response,
+    failed_response, failed_loop_margins, failed_margin_floor};
+
+void explain_failure(DesignResult& r, const DesignOptions& o) {
+  for (const FailureCheck check : kFailureChecks) {
+    if (FailureExplanation x = check(r, o)) {
+      r.failed_requirement = std::move(x->first);
+      r.failed_requirement_text = std::move(x->second);
       return;
     }
-    if (!e.level1 && o.requirements.equivalent_system) {
-      r.failed_requirement = "equivalent_system";
-      r.failed_requirement_text = format(
-          "Level 1 and a valid fit by the low-order equivalent system (requirements."
-          "equivalent_system); best LOES margin %.4g",
-          e.equivalent_system_margin);
-      return;
-    }
-  }
-  if (!e.command_response_met) {
-    const CommandResponseRequirement& q = o.requirements.command_response;
-    const CommandResponse& c = e.command;
-    int worst = 0;
-    for (int k = 1; k < kCommandMarginCount; ++k) {
-      if (e.command_margins[k] < e.command_margins[worst]) worst = k;
-    }
-    r.failed_requirement = kCommandMarginNames[worst];
-    if (!c.reaches_command) {
-      r.failed_requirement_text = "theta never reaches the command (final value " +
-                                  format("%.4g of the command)", c.final_value);
-      return;
-    }
-    const std::array<double, kCommandMarginCount> value = {c.settling_time_s, c.overshoot_pct,
-                                                           c.rise_time_s, c.steady_state_error_pct};
-    const std::array<std::optional<double>, kCommandMarginCount> limit = {
-        q.settling_time_s, q.overshoot_pct, q.rise_time_s, q.steady_state_error_pct};
-    const std::array<const char*, kCommandMarginCount> unit = {"s", "%", "s", "%"};
-    r.failed_requirement_text = std::string(kCommandMarginNames[worst]) +
-                                " <= " + format("%.3g ", limit[worst].value_or(0.0)) + unit[worst] +
-                                " (requirements.command_response); best " +
-                                format("%.3g ", value[worst]) + unit[worst];
-    return;
-  }
-  if (!e.response_met) {
-    const bool poles = e.pole_margin < e.bandwidth_margin;
-    r.failed_requirement = poles ? "closed_loop_poles" : "bandwidth";
-    r.failed_requirement_text =
-        poles ? format(
-                    "non-classical closed-loop poles: zeta >= %.3g, time constant <= %.3g s "
-                    "when carrying > %.3g of the theta response; best margin %.3g",
-                    o.requirements.closed_loop_poles.min_zeta,
-                    o.requirements.closed_loop_poles.max_time_constant_s,
-                    o.requirements.closed_loop_poles.theta_share_limit, e.pole_margin)
-              : format(
-                    "pitch-attitude bandwidth and phase delay Level 1 (MIL-STD-1797A "
-                    "4.2.1.2); best margin %.3g",
-                    e.bandwidth_margin);
-    return;
-  }
-  if (!e.loop_margins_met) {
-    r.failed_requirement = "loop_margins";
-    r.failed_requirement_text = format(
-        "|GM| >= %.3g dB and |PM| >= %.3g deg at the elevator actuator input (MIL-F-9490D); "
-        "best GM %.3g dB, PM %.3g deg",
-        o.min_gain_margin_db, o.min_phase_margin_deg, e.gain_margin_db, e.phase_margin_deg);
-    return;
-  }
-  if (!e.margin_floor_met) {
-    r.failed_requirement = "required_margin";
-    r.failed_requirement_text =
-        format(
-            "design margin >= %.3g (design.required_margin: the smallest normalised margin "
-            "over every requirement); best %.4g, limited by ",
-            o.required_margin, e.margin) +
-        limiting_name(e, r.closed_loop, o);
   }
 }
 

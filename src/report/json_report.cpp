@@ -214,7 +214,7 @@ json closed_loop_poles_json(const ClosedLoopPoles& poles) {
 }
 
 json bandwidth_json(const BandwidthResult& b, FlightCategory category, bool required,
-                    const std::string& input) {
+                    const CommandPath& path) {
   const BandwidthBoundaries limits = bandwidth_boundaries(category);
   return {{"omega_bw_phase_rad_s", number(b.omega_bw_phase_rad_s)},
           {"omega_bw_gain_rad_s", number(b.omega_bw_gain_rad_s)},
@@ -225,7 +225,8 @@ json bandwidth_json(const BandwidthResult& b, FlightCategory category, bool requ
           {"level", b.level},
           {"margin", number(b.margin)},
           {"required", required},
-          {"input", input},
+          {"input", path.input},
+          {"through_prefilter", path.through_prefilter},
           {"boundaries",
            {{"level1_min_bandwidth_rad_s", limits.level1_min_bandwidth_rad_s},
             {"level1_max_phase_delay_s", limits.level1_max_phase_delay_s},
@@ -262,7 +263,7 @@ void add_response_analysis_json(json& report, const AircraftLinearModel& aircraf
                                                 {"margin", number(poles.margin)},
                                                 {"limiting", poles.limiting}};
   report["bandwidth"] = bandwidth_json(pitch_bandwidth(path, requirements.category),
-                                       requirements.category, requirements.bandwidth, path.input);
+                                       requirements.category, requirements.bandwidth, path);
   if (controller.structure == ControllerStructure::pitch_damper) {
     const DropbackOptions options;
     report["dropback"] = dropback_json(gibson_dropback(path, options), options);

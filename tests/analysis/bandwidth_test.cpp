@@ -5,6 +5,8 @@
 #include <complex>
 
 #include "morphfq/analysis/bandwidth.hpp"
+#include "morphfq/analysis/open_loop.hpp"
+#include "morphfq/io/problem.hpp"
 
 namespace morphfq {
 namespace {
@@ -68,6 +70,41 @@ TEST(Bandwidth, ModalFormOfAStateSpaceAgreesWithTheClosedForm) {
   // Without delay and with relative degree 2 the phase never reaches -180 deg.
   EXPECT_TRUE(std::isnan(modal.omega_180_rad_s));
   EXPECT_TRUE(std::isnan(modal.tau_p_s));
+}
+
+// The bandwidth is judged from the pilot's (or autopilot's) command to attitude, command
+// shaping included (MIL-HDBK-1797): with c = 0 the prefilter only shapes the command, so
+// theta/theta_ref(Tf) = theta/theta_ref(Tf = 0) / (Tf s + 1), a second computation of the
+// same response. Its lag lowers omega_BW and raises tau_p.
+TEST(Bandwidth, CommandPrefilterIsPartOfTheJudgedPathAndItsLagCountsInTheDelay) {
+  const Problem problem = default_problem();
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  const OpenLoopResult open = evaluate_open_loop(
+      model, make_operating_point(problem.flight_condition), problem.requirements);
+  ASSERT_TRUE(open.ok());
+  ControllerSpec controller;
+  Gains g;
+  g.Kp = 1.634;
+  g.Ki = 12.0;
+  g.Kd = 0.356;
+  g.b = 0.66;
+  const CommandPath direct = command_path(open.model, controller, g);
+  const double Tf = 1.6;
+  g.Tf_s = Tf;
+  const CommandPath filtered = command_path(open.model, controller, g);
+  EXPECT_FALSE(direct.through_prefilter);
+  EXPECT_TRUE(filtered.through_prefilter);
+  const ComplexResponse loop = theta_response(direct);
+  const BandwidthResult product =
+      pitch_bandwidth([&](double w) { return loop(w) / Complex(1.0, w * Tf); });
+  const BandwidthResult judged = pitch_bandwidth(filtered, FlightCategory::B);
+  ASSERT_TRUE(product.found && judged.found);
+  EXPECT_NEAR(judged.omega_bw_rad_s, product.omega_bw_rad_s, 1e-6 * product.omega_bw_rad_s);
+  EXPECT_NEAR(judged.omega_180_rad_s, product.omega_180_rad_s, 1e-6 * product.omega_180_rad_s);
+  EXPECT_NEAR(judged.tau_p_s, product.tau_p_s, 1e-6);
+  const BandwidthResult unfiltered = pitch_bandwidth(direct, FlightCategory::B);
+  EXPECT_LT(judged.omega_bw_rad_s, unfiltered.omega_bw_rad_s);
+  EXPECT_GT(judged.tau_p_s, unfiltered.tau_p_s);
 }
 
 TEST(Bandwidth, LevelsFollowTheCategoryTable) {

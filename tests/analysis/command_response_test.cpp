@@ -4,7 +4,9 @@
 // simulation of the same loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -155,6 +157,78 @@ TEST(CommandResponse, BadRequirementsNameTheKey) {
   q.settling_band_pct = 2.0;
   q.overshoot_pct = -1.0;
   EXPECT_THROW(validate(q), InputError);
+}
+
+// The figures of a sampled response y(t) (final value 1), every dt up to t_end: the last
+// sample outside the band, the first samples past 10 % and 90 %, the largest sample.
+struct SampledFigures {
+  double settling_s = 0.0, rise_s = 0.0, overshoot_pct = 0.0;
+};
+template <typename Response>
+SampledFigures sampled_figures(Response y, double t_end, double dt, double band) {
+  SampledFigures f;
+  double t10 = -1.0, t90 = -1.0, peak = 0.0;
+  for (long k = 0; k * dt < t_end; ++k) {
+    const double t = k * dt, v = y(t);
+    if (t10 < 0.0 && v >= 0.1) t10 = t;
+    if (t90 < 0.0 && v >= 0.9) t90 = t;
+    if (std::abs(v - 1.0) > band) f.settling_s = t;
+    peak = std::max(peak, v);
+  }
+  f.rise_s = t90 - t10;
+  f.overshoot_pct = 100.0 * std::max(0.0, peak - 1.0);
+  return f;
+}
+
+// The search's path (theta alone, from poles and residues: step_of_rational, then
+// command_response_of without the elevator channel, which may end its march early) on
+//   H(s) = share wn^2 / (s^2 + 2 zeta wn s + wn^2) + (1 - share) a / (s + a),
+// whose step is 1 - share e^(-zeta wn t) (cos wd t + zeta/root sin wd t) - (1 - share) e^(-a t).
+CommandResponse search_path_response(double zeta, double wn, double share, double a,
+                                     double band_pct) {
+  const double root = std::sqrt(1.0 - zeta * zeta);
+  const std::complex<double> poles[3] = {{-zeta * wn, wn * root}, {-zeta * wn, -wn * root}, -a};
+  // share wn^2 (s + a) + (1 - share) a (s^2 + 2 zeta wn s + wn^2), ascending.
+  const double num[3] = {a * wn * wn, share * wn * wn + (1.0 - share) * a * 2.0 * zeta * wn,
+                         (1.0 - share) * a};
+  ExponentialSum theta;
+  EXPECT_TRUE(step_of_rational(poles, 3, num, 1.0, theta));
+  return command_response_of(theta, ExponentialSum{}, false, band_pct);
+}
+
+TEST(CommandResponse, SearchPathMatchesClosedFormsAndADenseEvaluationDownToLightDamping) {
+  const double wn = 1.7;
+  for (const double zeta : {0.02, 0.1, 0.45, 0.8}) {
+    for (const double band_pct : {2.0, 5.0}) {
+      const double root = std::sqrt(1.0 - zeta * zeta), wd = wn * root;
+      // A pure second order (share 1; the real pole carries nothing).
+      const CommandResponse r = search_path_response(zeta, wn, 1.0, 0.03, band_pct);
+      ASSERT_TRUE(r.computed && r.reaches_command) << zeta;
+      EXPECT_NEAR(r.overshoot_pct, 100.0 * std::exp(-std::numbers::pi * zeta / root), 1e-7) << zeta;
+      const DenseFigures dense = dense_second_order(zeta, wn, 0.01 * band_pct);
+      EXPECT_NEAR(r.settling_time_s, dense.settling_s, 2e-5) << zeta << " " << band_pct;
+      EXPECT_NEAR(r.rise_time_s, dense.rise_s, 2e-5) << zeta;
+      // With a slow real root carrying 10 % (the speed mode of attitude hold), against the
+      // sampled closed form.
+      const double a = 0.03;
+      const CommandResponse m = search_path_response(zeta, wn, 0.9, a, band_pct);
+      const SampledFigures s = sampled_figures(
+          [&](double t) {
+            return 1.0 -
+                   0.9 * std::exp(-zeta * wn * t) *
+                       (std::cos(wd * t) + zeta / root * std::sin(wd * t)) -
+                   0.1 * std::exp(-a * t);
+          },
+          // Past both envelopes' entry into the band.
+          std::max(std::log(0.1 / (0.01 * band_pct)) / a,
+                   std::log(0.9 / (root * 0.01 * band_pct)) / (zeta * wn)) +
+              5.0,
+          1e-4, 0.01 * band_pct);
+      EXPECT_NEAR(m.settling_time_s, s.settling_s, 2e-4) << zeta << " " << band_pct;
+      EXPECT_NEAR(m.rise_time_s, s.rise_s, 2e-4) << zeta;
+      EXPECT_NEAR(m.overshoot_pct, s.overshoot_pct, 1e-5) << zeta;
+    }
+  }
 }
 
 // The default problem's aircraft and a two-degree-of-freedom PID with prefilter.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "morphfq/analysis/closed_loop.hpp"
+#include "morphfq/analysis/closed_loop_poles.hpp"
 #include "morphfq/analysis/open_loop.hpp"
 #include "morphfq/control/design.hpp"
 #include "morphfq/core/error.hpp"
@@ -135,6 +136,45 @@ TEST(Design, OneDegreeOfFreedomLawMissesTheTrackingRequirement) {
   EXPECT_FALSE(r.ok());
   EXPECT_TRUE(r.failed_requirement == "settling_time" || r.failed_requirement == "overshoot")
       << r.failed_requirement << ": " << r.failed_requirement_text;
+}
+
+// requirements.closed_loop_poles is a constraint of the design margin, not only reported: with
+// theta_share_limit 0 and max_time_constant_s 1 s every real non-classical root must be
+// faster than 1 s, but attitude hold at fixed thrust always leaves the speed root near
+// -0.03 1/s (T about 33 s) with a share of the theta response. No design meets it: the
+// design is rejected, its failed requirement and its limiting name the poles, and the
+// margin is the one the pole table of the final design reports (a second computation).
+TEST(Design, ClosedLoopPoleRequirementRejectsADesignAndNamesItselfLimiting) {
+  Problem problem = fixture().problem;
+  problem.requirements.closed_loop_poles.required = true;
+  problem.requirements.closed_loop_poles.theta_share_limit = 0.0;
+  problem.requirements.closed_loop_poles.max_time_constant_s = 1.0;
+  problem.design.max_evaluations = 600;
+  const DesignResult r = design_controller(problem, fixture().model);
+  ASSERT_TRUE(r.open_loop.ok());
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.failed_requirement, "closed_loop_poles") << r.failed_requirement_text;
+  EXPECT_TRUE(contains(r.failed_requirement_text, "requirements.closed_loop_poles"))
+      << r.failed_requirement_text;
+  EXPECT_EQ(r.limiting, "closed_loop_poles");
+  const ClosedLoopPoles poles = judge_closed_loop_poles(
+      command_path(r.open_loop.model, design_options_from_problem(problem).controller,
+                   r.design.gains),
+      r.closed_loop.modes, problem.requirements.closed_loop_poles);
+  EXPECT_FALSE(poles.met);
+  EXPECT_LT(poles.margin, 0.0);
+  EXPECT_NEAR(r.evaluation.pole_margin, poles.margin, 1e-9);
+  EXPECT_LE(r.margin, poles.margin);
+  // The slowest real root is the speed mode: its margin is minus its share (share limit 0).
+  const ClosedLoopPole* slow = nullptr;
+  for (const ClosedLoopPole& p : poles.poles) {
+    if (p.judged && !p.oscillatory && (!slow || p.time_constant_s > slow->time_constant_s)) {
+      slow = &p;
+    }
+  }
+  ASSERT_NE(slow, nullptr);
+  EXPECT_GT(slow->time_constant_s, 10.0);
+  EXPECT_NEAR(slow->margin, -slow->theta_share, 1e-12);
 }
 
 TEST(Design, CategoryAProblemReachesLevel1) {

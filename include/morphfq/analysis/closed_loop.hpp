@@ -51,6 +51,10 @@ struct CommandPath {
   Eigen::RowVectorXd c_theta, c_q;  ///< 1 x n
   std::vector<std::string> states;
   std::string input;  ///< "theta_ref" or "delta_pilot"
+  /// The command passes the first-order prefilter 1/(Tf_s s + 1) before the loop (Tf_s > 0):
+  /// theta/theta_ref includes its lag, as the pilot's input to attitude does (MIL-HDBK-1797
+  /// judges the bandwidth from the pilot's input, command shaping included).
+  bool through_prefilter = false;
 };
 CommandPath command_path(const AircraftLinearModel& aircraft, const ControllerSpec& controller,
                          const Gains& gains);

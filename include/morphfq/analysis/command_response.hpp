@@ -59,9 +59,13 @@ bool step_of_rational(const std::complex<double>* poles, int n, const double* nu
 /// Figures of the theta step `theta` and of the elevator step `elevator` (same poles; the
 /// elevator rate is its derivative; `elevator_direct_feedthrough` marks an elevator that
 /// jumps at t = 0 (ideal actuator): infinite rate). The settling time is the last root of
-/// |y - y_final| = band |y_final| before the envelope sum_i |c_i| exp(Re p_i t) falls below
-/// the band, found on a grid fine against every pole still active and polished by
-/// safeguarded Newton; peaks are polished roots of the derivatives.
+/// |y - y_final| = band |y_final| before the envelope E(t) = sum_i |c_i| exp(Re p_i t) falls
+/// below the band, found on a grid fine against every pole still active (a quarter period
+/// of an oscillatory pole, at most a time constant) and polished by safeguarded Newton;
+/// peaks are polished roots of the derivatives. The march ends when E(t) is below a tenth of
+/// the band, or, without the elevator channel (the search), as soon as the 90 % rise is past
+/// and E(t) is inside the band and below the largest excess found: no later exit or higher
+/// peak is then possible.
 CommandResponse command_response_of(const ExponentialSum& theta, const ExponentialSum& elevator,
                                     bool elevator_direct_feedthrough, double settling_band_pct);
 

@@ -43,11 +43,12 @@ nlohmann::json open_loop_json(const OpenLoopResult& result);
 ///   "judged", "met", "margin"}, ...] (a pair once, im >= 0).
 nlohmann::json closed_loop_poles_json(const ClosedLoopPoles& poles);
 /// {"omega_bw_phase_rad_s", "omega_bw_gain_rad_s", "omega_bw_rad_s", "omega_180_rad_s",
-///  "gain_180_db", "tau_p_s", "level", "margin", "required", "input", "boundaries":
+///  "gain_180_db", "tau_p_s", "level", "margin", "required", "input" (path.input),
+///  "through_prefilter" (the command prefilter's lag included), "boundaries":
 ///  {"level1_min_bandwidth_rad_s", "level1_max_phase_delay_s", "level2_...", "confirmed",
 ///  "source"}}
 nlohmann::json bandwidth_json(const BandwidthResult& bandwidth, FlightCategory category,
-                              bool required, const std::string& input);
+                              bool required, const CommandPath& path);
 /// {"available", "q_ss", "q_peak", "dropback_rad", "dropback_ratio_s", "peak_ratio",
 ///  "satisfactory", "hold_time_s", "source"}
 nlohmann::json dropback_json(const DropbackResult& dropback, const DropbackOptions& options);
