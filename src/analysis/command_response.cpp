@@ -154,12 +154,14 @@ double polish_root(F f, const Bracket& x) {
   return t;
 }
 
-// The grid step of pole p while it is active: a quarter period pi / (2 |Im p|) of an
-// oscillatory pole (at most its time constant), the time constant of a real one. A step spans
-// at most one extremum of the oscillation, which lies within an eighth period of a sample.
+// The grid step of pole p while it is active: an eighth period pi / (4 |Im p|) of an
+// oscillatory pole (at most its time constant), the time constant of a real one. A quarter
+// period missed a peak: with a slower mode superposed, two maxima of theta 0.16 s apart fell
+// in one step and the overshoot came out 0.04 % low (MonteCarlo.JudgesTheCommandResponseOf-
+// EverySample compares the search's figures with the report's).
 double pole_step(Complex p) {
   const double im = std::abs(p.imag());
-  return im > 1e-9 * std::abs(p) ? std::min(0.5 * M_PI / im, 1.0 / -p.real()) : 1.0 / std::abs(p);
+  return im > 1e-9 * std::abs(p) ? std::min(0.25 * M_PI / im, 1.0 / -p.real()) : 1.0 / std::abs(p);
 }
 
 // The grid step at time t: the smallest step of the poles still active (pole i until
@@ -389,15 +391,13 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
     if (std::isnan(t_high) && ua < 0.9 && ub >= 0.9) {
       t_high = rise_crossing(0.9, t, ua, ya[1], b, ub, yb[1]);
     }
-    // An extremum of theta inside splits the step into monotone pieces. It is polished only
-    // when it may matter: a maximum that may set the overshoot, or a step whose samples lie
-    // beyond half the band (with a quarter-period grid an oscillation's extremum exceeds the
-    // larger sampled deviation by at most 1/cos(pi/4) = 1.414: the 0.42 allowance below).
+    // An extremum of theta inside splits the step into monotone pieces. It is polished when it
+    // may matter: every maximum (it may set the overshoot: with several modes superposed a
+    // later, higher peak can follow closely, so no bound from the samples is safe), or a step
+    // whose samples lie beyond half the band (with a quarter-period grid an oscillation's
+    // extremum exceeds the larger sampled deviation by at most 1/cos(pi/4) = 1.414).
     const double deviation = std::max(std::abs(ya[0] - yf), std::abs(yb[0] - yf));
-    const bool maximum = sign * ya[1] > 0.0;
-    const bool may_peak =
-        maximum &&
-        std::max(sign * (ya[0] - yf), sign * (yb[0] - yf)) + 0.42 * deviation >= sign * (peak - yf);
+    const bool may_peak = sign * ya[1] > 0.0;
     // Settling needs the split only when both samples lie inside the band: a sample outside
     // already decides that theta is outside in this step (the entry is polished at the end).
     const bool may_leave = deviation > 0.5 * band && deviation <= band;
