@@ -53,7 +53,7 @@ controller:
   bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
     Kp: [0.0, 5.0]
     Ki: [0.0, 20.0]       # 12 held Ki at 28 of 45 grid points; 20 at 3 (problems/README.md)
-    Kd: [0.0, 2.0]
+    Kd: [0.0, 0.8]        # above ~0.9 the short period splits at 40-50 m/s, 4000 m (problems/README.md)
     b: [0.0, 1.0]
     Tf_s: [0.0, 2.0]
 design:
