@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <Eigen/Eigenvalues>
 
 #include "core/complex_magnitude.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/error.hpp"
 
 namespace morphfq {
@@ -48,13 +48,40 @@ void validate(const ClosedLoopPoleRequirement& r) {
   }
 }
 
+namespace {
+
+// The requirement on a pole that is neither phugoid nor short period: an oscillatory one needs
+// zeta >= min_zeta; a real one is met when its theta share is small enough or it is fast enough
+// (the larger of the two normalised margins, so that the margin is continuous in the share: a
+// search cannot sit on a share threshold with a slow root).
+void judge_non_classical_pole(ClosedLoopPole& p, const ClosedLoopPoleRequirement& requirement) {
+  p.judged = true;
+  if (p.oscillatory) {
+    // A floor of 0 has no normalisation: the margin is then zeta itself.
+    p.margin = requirement.min_zeta > 0.0 ? (p.zeta - requirement.min_zeta) / requirement.min_zeta
+                                          : p.zeta;
+  } else {
+    const double share_margin =
+        requirement.theta_share_limit > 0.0
+            ? (requirement.theta_share_limit - p.theta_share) / requirement.theta_share_limit
+            : -p.theta_share;
+    double time_margin =
+        (requirement.max_time_constant_s - p.time_constant_s) / requirement.max_time_constant_s;
+    if (!std::isfinite(time_margin)) time_margin = -10.0;  // a neutral or growing root
+    p.margin = std::max(share_margin, time_margin);
+  }
+  p.met = p.margin >= 0.0;
+}
+
+}  // namespace
+
 ClosedLoopPoles judge_closed_loop_poles(const CommandPath& path, const ModeAnalysis& modes,
                                         const ClosedLoopPoleRequirement& requirement) {
   const Eigen::Index n = path.A.rows();
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(path.A, true);
-  const Eigen::VectorXcd s = solver.eigenvalues();
-  const Eigen::MatrixXcd right = solver.eigenvectors();
-  const Eigen::MatrixXcd left = right.inverse();  // rows: left eigenvectors
+  const EigenDecomposition eigen = eigen_decomposition(path.A);
+  const Eigen::VectorXcd& s = eigen.values;
+  const Eigen::MatrixXcd& right = eigen.right;
+  const Eigen::MatrixXcd& left = eigen.left;  // rows: left eigenvectors
   // Step-response coefficients k_i = (c v_i)(w_i b)/s_i.
   Eigen::VectorXcd k(n);
   double total = 0.0;
@@ -102,29 +129,7 @@ ClosedLoopPoles judge_closed_loop_poles(const CommandPath& path, const ModeAnaly
     } else {
       p.kind = kind_of_state(p.dominant_state);
     }
-    if (!p.classical) {
-      if (p.oscillatory) {
-        p.judged = true;
-        // A floor of 0 has no normalisation: the margin is then zeta itself.
-        p.margin = requirement.min_zeta > 0.0
-                       ? (p.zeta - requirement.min_zeta) / requirement.min_zeta
-                       : p.zeta;
-      } else {
-        // Met when the share is small enough or the root fast enough: the larger of the two
-        // normalised margins, so that the margin is continuous in the share (a search cannot
-        // sit on a share threshold with a slow root).
-        p.judged = true;
-        const double share_margin =
-            requirement.theta_share_limit > 0.0
-                ? (requirement.theta_share_limit - p.theta_share) / requirement.theta_share_limit
-                : -p.theta_share;
-        double time_margin =
-            (requirement.max_time_constant_s - p.time_constant_s) / requirement.max_time_constant_s;
-        if (!std::isfinite(time_margin)) time_margin = -10.0;  // a neutral or growing root
-        p.margin = std::max(share_margin, time_margin);
-      }
-      p.met = !p.judged || p.margin >= 0.0;
-    }
+    if (!p.classical) judge_non_classical_pole(p, requirement);
     if (p.judged && p.margin < result.margin) {
       result.margin = p.margin;
       result.limiting = p.kind;

@@ -249,8 +249,9 @@ bool step_of_rational(const Complex* poles, int n, const double* num, double lea
   return true;
 }
 
-// One pass over the grid gathers every figure (rise crossings, peak, settling entry, elevator
-// and rate peaks); the closures below share the march's state, hence the length (~200 lines).
+// Long function: one pass over the grid gathers every figure (rise crossings, peak, settling
+// entry, elevator and rate peaks), and the closures below share the march's state; split into
+// functions they would pass that state around by a dozen references (~200 lines).
 CommandResponse command_response_of(const ExponentialSum& theta, const ExponentialSum& elevator,
                                     bool elevator_direct_feedthrough, double settling_band_pct) {
   CommandResponse r;
