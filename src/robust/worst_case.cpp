@@ -14,7 +14,8 @@ namespace morphfq {
 
 namespace {
 
-// Shared state of the NLopt callbacks: one reusable model copy and the best point seen.
+// Shared state of the NLopt callbacks: one reusable model copy and the best
+// point seen.
 struct Search {
   const UncertaintyModel* uncertainty = nullptr;
   const DesignOptions* options = nullptr;
@@ -33,7 +34,8 @@ struct Search {
     const CandidateEvaluation e = evaluate_candidate(model, *options, *point, *design);
     ++evaluations;
     const double m = clearance_margin(e);
-    // COBYLA may step slightly outside the ball: only points inside the set count.
+    // COBYLA may step slightly outside the ball: only points inside the set
+    // count.
     double radius2 = 0.0;
     for (std::size_t i = 0; i < normal.size(); ++i) {
       if (normal[i]) radius2 += x[i] * x[i];
@@ -95,9 +97,9 @@ Eigen::VectorXd project_into_set(const UncertaintyModel& uncertainty, Eigen::Vec
   return x;
 }
 
-WorstCaseResult find_worst_case(const UncertaintyModel& uncertainty, const DesignOptions& options,
-                                const OperatingPoint& point, const DesignPoint& design,
-                                const WorstCaseOptions& worst) {
+namespace {
+
+void check_worst_case_options(const WorstCaseOptions& worst) {
   if (!(worst.k > 0.0) || !std::isfinite(worst.k)) {
     throw InputError("--k: the worst-case radius must be a finite number > 0; got " +
                      std::to_string(worst.k));
@@ -106,33 +108,22 @@ WorstCaseResult find_worst_case(const UncertaintyModel& uncertainty, const Desig
     throw InputError("worst-case max_evaluations: must be >= 1; got " +
                      std::to_string(worst.max_evaluations));
   }
-  const int n = uncertainty.dimension();
-  Search s;
-  s.uncertainty = &uncertainty;
-  s.options = &options;
-  s.point = &point;
-  s.design = &design;
-  s.k = worst.k;
-  s.model = uncertainty.nominal();
-  for (const UncertainParameter& p : uncertainty.parameters()) {
-    s.normal.push_back(p.distribution == Distribution::normal);
-  }
-  const Eigen::VectorXd nominal = Eigen::VectorXd::Zero(n);
-  s.evaluate(nominal.data());
-  if (n == 0) {
-    s.best.evaluations = s.evaluations;
-    s.best.result_text = "no uncertain parameter: the nominal model is the only case";
-    return s.best;
-  }
+}
 
-  // Linearised worst case: against the gradient of the design margin, onto the ball (normal
-  // coordinates) and the box corners (uniform ones).
-  const SensitivityResult gradient = margin_sensitivity(uncertainty, options, point, design, {});
+// Linearised worst case: against the gradient g of the design margin, x = -k g
+// / |g| over the normal coordinates (onto the ball) and x_i = -sign(g_i) over
+// the uniform ones (the box corner). The gradient's evaluations are added to
+// s.evaluations.
+Eigen::VectorXd linearised_worst_case(Search& s, double k) {
+  const int n = s.uncertainty->dimension();
+  const SensitivityResult gradient =
+      margin_sensitivity(*s.uncertainty, *s.options, *s.point, *s.design, {});
   s.evaluations += gradient.evaluations;
   Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
   for (const ParameterSensitivity& p : gradient.parameters) {
-    g[p.parameter] = p.design_margin_per_sigma *
-                     uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].sigma_per_unit;
+    g[p.parameter] =
+        p.design_margin_per_sigma *
+        s.uncertainty->parameters()[static_cast<std::size_t>(p.parameter)].sigma_per_unit;
   }
   Eigen::VectorXd linear = Eigen::VectorXd::Zero(n);
   double normal_norm = 0.0;
@@ -142,18 +133,19 @@ WorstCaseResult find_worst_case(const UncertaintyModel& uncertainty, const Desig
   normal_norm = std::sqrt(normal_norm);
   for (int i = 0; i < n; ++i) {
     if (s.normal[static_cast<std::size_t>(i)]) {
-      linear[i] = normal_norm > 0.0 ? -worst.k * g[i] / normal_norm : 0.0;
+      linear[i] = normal_norm > 0.0 ? -k * g[i] / normal_norm : 0.0;
     } else {
       linear[i] = g[i] > 0.0 ? -1.0 : (g[i] < 0.0 ? 1.0 : 0.0);
     }
   }
-  s.evaluate(linear.data());
-  for (const Eigen::VectorXd& start : worst.starts) {
-    const Eigen::VectorXd x = project_into_set(uncertainty, start, worst.k);
-    s.evaluate(x.data());
-  }
+  return linear;
+}
 
-  // Local polish from the best start (COBYLA: the ball is a nonlinear inequality).
+// Local polish from the best point seen (COBYLA: the ball |z| <= k over the
+// normal coordinates is a nonlinear inequality, the uniform ones are bounded by
+// [-1, 1]). Returns NLopt's code.
+int polish_worst_case(Search& s, const WorstCaseOptions& worst) {
+  const int n = s.uncertainty->dimension();
   nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(n));
   std::vector<double> lower(static_cast<std::size_t>(n)), upper(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -175,16 +167,50 @@ WorstCaseResult find_worst_case(const UncertaintyModel& uncertainty, const Desig
                    upper[static_cast<std::size_t>(i)]);
   }
   double f = 0.0;
-  int code = 0;
   try {
-    code = static_cast<int>(opt.optimize(x, f));
+    return static_cast<int>(opt.optimize(x, f));
   } catch (const nlopt::forced_stop&) {
-    code = static_cast<int>(nlopt::FORCED_STOP);
+    return static_cast<int>(nlopt::FORCED_STOP);
   } catch (const nlopt::roundoff_limited&) {
-    code = static_cast<int>(nlopt::ROUNDOFF_LIMITED);
+    return static_cast<int>(nlopt::ROUNDOFF_LIMITED);
   } catch (const std::runtime_error&) {
-    code = static_cast<int>(nlopt::FAILURE);
+    return static_cast<int>(nlopt::FAILURE);
   }
+}
+
+}  // namespace
+
+// The nominal model, the linearised worst case and the given starts (projected
+// into the set), then a local polish from the best of them.
+WorstCaseResult find_worst_case(const UncertaintyModel& uncertainty, const DesignOptions& options,
+                                const OperatingPoint& point, const DesignPoint& design,
+                                const WorstCaseOptions& worst) {
+  check_worst_case_options(worst);
+  const int n = uncertainty.dimension();
+  Search s;
+  s.uncertainty = &uncertainty;
+  s.options = &options;
+  s.point = &point;
+  s.design = &design;
+  s.k = worst.k;
+  s.model = uncertainty.nominal();
+  for (const UncertainParameter& p : uncertainty.parameters()) {
+    s.normal.push_back(p.distribution == Distribution::normal);
+  }
+  const Eigen::VectorXd nominal = Eigen::VectorXd::Zero(n);
+  s.evaluate(nominal.data());
+  if (n == 0) {
+    s.best.evaluations = s.evaluations;
+    s.best.result_text = "no uncertain parameter: the nominal model is the only case";
+    return s.best;
+  }
+  const Eigen::VectorXd linear = linearised_worst_case(s, worst.k);
+  s.evaluate(linear.data());
+  for (const Eigen::VectorXd& start : worst.starts) {
+    const Eigen::VectorXd x = project_into_set(uncertainty, start, worst.k);
+    s.evaluate(x.data());
+  }
+  const int code = polish_worst_case(s, worst);
   if (s.error) std::rethrow_exception(s.error);
   s.best.evaluations = s.evaluations;
   s.best.result_text = nlopt_result_text(code);
