@@ -16,6 +16,7 @@ set(MORPHFQ_TEST_SOURCES
   analysis/mode_naming_test.cpp
   analysis/modes_polynomial_test.cpp
   analysis/modes_test.cpp
+  analysis/morphing_map_test.cpp
   analysis/routh_hurwitz_test.cpp
   analysis/step_info_test.cpp
   cli/cli_test.cpp

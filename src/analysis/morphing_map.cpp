@@ -1,6 +1,7 @@
 #include "morphfq/analysis/morphing_map.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -41,6 +42,7 @@ MorphingMap evaluate_morphing_map(const AircraftModel& model, const OperatingPoi
       m.trim_ok = r.ok();
       m.trim_failure = to_string(r.trim.failure);
       m.trim = r.trim.trim;
+      if (!r.ok()) m.reason = r.trim.message.empty() ? m.trim_failure : r.trim.message;
       if (r.ok()) {
         m.zeta_phugoid = r.modes.phugoid.zeta;
         m.zeta_short_period = r.modes.short_period.zeta;
@@ -62,19 +64,46 @@ MorphingMap evaluate_morphing_map(const AircraftModel& model, const OperatingPoi
   return map;
 }
 
+namespace {
+
+// A map CSV cell: empty for a figure the state does not have (NaN).
+std::string map_csv_number(double value) {
+  if (!std::isfinite(value)) return "";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+// A map CSV text cell, double-quoted (inner quotes doubled) when it holds a comma or quote.
+std::string map_csv_text(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) {
+    if (ch == '"') quoted += '"';
+    quoted += ch;
+  }
+  return quoted + "\"";
+}
+
+}  // namespace
+
 std::string morphing_map_csv(const MorphingMap& map) {
   std::ostringstream out;
   out << "lambda,rho,trim_ok,trim_failure,alpha_deg,elevator_deg,throttle,zeta_p,zeta_sp,"
-         "wn_p_rad_s,wn_sp_rad_s,cap,level_p,level_sp,level,margin\n";
-  char line[512];
+         "wn_p_rad_s,wn_sp_rad_s,cap,level_p,level_sp,level,margin,reason\n";
   for (const MorphingMapPoint& p : map.points) {
-    std::snprintf(line, sizeof line,
-                  "%.6g,%.6g,%d,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%.6g\n",
-                  p.lambda, p.rho, p.trim_ok ? 1 : 0, p.trim_failure.c_str(),
-                  rad_to_deg(p.trim.alpha_rad), rad_to_deg(p.trim.elevator_rad), p.trim.throttle,
-                  p.zeta_phugoid, p.zeta_short_period, p.wn_phugoid_rad_s, p.wn_short_period_rad_s,
-                  p.cap, p.level_phugoid, p.level_short_period, p.level, p.margin);
-    out << line;
+    out << map_csv_number(p.lambda) << ',' << map_csv_number(p.rho) << ',' << (p.trim_ok ? 1 : 0)
+        << ',' << p.trim_failure;
+    if (p.trim_ok) {
+      for (double v : {rad_to_deg(p.trim.alpha_rad), rad_to_deg(p.trim.elevator_rad),
+                       p.trim.throttle, p.zeta_phugoid, p.zeta_short_period, p.wn_phugoid_rad_s,
+                       p.wn_short_period_rad_s, p.cap})
+        out << ',' << map_csv_number(v);
+      out << ',' << p.level_phugoid << ',' << p.level_short_period << ',' << p.level << ','
+          << map_csv_number(p.margin) << ",\n";
+    } else {
+      out << ",,,,,,,,,,,,," << map_csv_text(p.reason) << '\n';
+    }
   }
   return out.str();
 }
@@ -84,10 +113,14 @@ std::string morphing_map_gnuplot_data(const MorphingMap& map) {
   for (int j = 0; j < map.grid; ++j) {
     for (int i = 0; i < map.grid; ++i) {
       const MorphingMapPoint& p = map.points[std::size_t(j) * map.grid + i];
-      // Untrimmed points: level 5 in the picture, margin -1, feasibility 0.
-      out << p.lambda << ' ' << p.rho << ' ' << (p.trim_ok ? p.level : 5) << ' '
-          << (p.trim_ok ? std::clamp(p.margin, -1.0, 1.0) : -1.0) << ' ' << (p.trim_ok ? 1 : 0)
-          << '\n';
+      // Untrimmed points: level 5 (the grey class), no margin (NaN: gnuplot skips it in the
+      // Level-1 contour), feasibility 0 (the trim-feasible contour at 0.5).
+      out << p.lambda << ' ' << p.rho << ' ' << (p.trim_ok ? p.level : 5) << ' ';
+      if (p.trim_ok && std::isfinite(p.margin))
+        out << std::clamp(p.margin, -1.0, 1.0);
+      else
+        out << "NaN";
+      out << ' ' << (p.trim_ok ? 1 : 0) << '\n';
     }
     out << '\n';
   }

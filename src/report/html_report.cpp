@@ -614,8 +614,10 @@ std::string map_section(const HtmlReportInput& in) {
     t.row({fmt(p.lambda, "%.3f"), fmt(p.rho, "%.3f"),
            p.trim_ok ? "yes" : html_escape(p.trim_failure),
            p.trim_ok ? std::to_string(p.level) : "&mdash;",
-           p.trim_ok ? fmt(p.margin, "%+.3f") : "&mdash;", fmt(p.zeta_phugoid, "%.4f"),
-           fmt(p.zeta_short_period, "%.4f"), fmt(p.wn_short_period_rad_s, "%.4g")});
+           p.trim_ok ? fmt(p.margin, "%+.3f") : "&mdash;",
+           p.trim_ok ? fmt(p.zeta_phugoid, "%.4f") : "&mdash;",
+           p.trim_ok ? fmt(p.zeta_short_period, "%.4f") : "&mdash;",
+           p.trim_ok ? fmt(p.wn_short_period_rad_s, "%.4g") : "&mdash;"});
   }
   const json& design = at(in.design, "design");
   plot.add(SvgSeries{{number(at(design, "lambda"))},
