@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -154,7 +155,12 @@ std::string robust_samples_data(const MonteCarloResult& mc, const UncertaintyMod
   s << " x_a_sigma x_b_sigma\n";
   char buffer[64];
   const auto put = [&](double v) {
-    std::snprintf(buffer, sizeof buffer, " %.6g", std::isfinite(v) ? v : -10.0);
+    // No figure (an untrimmed sample): gnuplot's missing value, see `set datafile missing`.
+    if (!std::isfinite(v)) {
+      s << " NaN";
+      return;
+    }
+    std::snprintf(buffer, sizeof buffer, " %.6g", v);
     s << buffer;
   };
   const double sa =
@@ -168,8 +174,10 @@ std::string robust_samples_data(const MonteCarloResult& mc, const UncertaintyMod
     // its loop margins or decay rate is shown as Level 2.
     const int level = e.feasible ? 1 : (e.trimmed ? std::max(e.level, 2) : 5);
     s << i << ' ' << level << ' ' << (e.feasible ? 1 : 0);
-    put(clearance_margin(e));
-    for (const double m : requirement_margins(e)) put(m);
+    // An untrimmed sample has no margins (requirement_margins' -10 ranks it, it is no figure).
+    constexpr double kNoMargin = std::numeric_limits<double>::quiet_NaN();
+    put(e.trimmed ? clearance_margin(e) : kNoMargin);
+    for (const double m : requirement_margins(e)) put(e.trimmed ? m : kNoMargin);
     put(a >= 0 ? x[a] * sa : 0.0);
     put(b >= 0 ? x[b] * sb : 0.0);
     s << '\n';
@@ -189,6 +197,9 @@ std::string robust_histogram_script(const std::string& data_path, const std::str
   std::ostringstream s;
   // The second title line says how to read the panels: a normalised margin is >= 0 where
   // the requirement is met, and +10 is the clamp (far from the limit, or no crossover).
+  // NaN (a sample without the figure) is missing data: neither binned nor counted (without
+  // this an undefined point would split the data and `smooth frequency` count bins per piece).
+  s << "set datafile missing 'NaN'\n";
   s << "set multiplot layout " << rows << "," << columns << " title \"" << gnuplot_escape(title)
     << "\\nnormalised margins (met at >= 0, red line: the Level-1 limit; +10: clamped, far from "
        "the limit or no crossover)\"\nset style fill solid 0.6\nset ylabel 'samples'\nset arrow "

@@ -40,12 +40,14 @@ nlohmann::json robust_design_json(const RobustDesignResult& result);
 
 /// Per sample: index, level (1 when every requirement holds, else the FQ level but at least
 /// 2; 5 untrimmable), pass (0/1), the design margin, the
-/// required margins (kRequirementNames order) and the two coordinates `a`, `b` in sigma.
+/// required margins (kRequirementNames order) and the two coordinates `a`, `b` in sigma; a
+/// figure a sample does not have (a non-finite value, every margin of an untrimmed sample) is
+/// NaN, gnuplot's missing value.
 std::string robust_samples_data(const MonteCarloResult& mc, const UncertaintyModel& uncertainty,
                                 unsigned seed, int a, int b);
 
 /// Histograms of the required margins (columns of robust_samples_data), each with the
-/// Level-1 limit (margin 0) marked.
+/// Level-1 limit (margin 0) marked; NaN cells are missing data, not binned or counted.
 std::string robust_histogram_script(const std::string& data_path, const std::string& title,
                                     const DesignOptions& options);
 
