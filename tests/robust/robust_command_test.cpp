@@ -2,6 +2,7 @@
 // read back from `morphfq design --out`.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -141,7 +142,8 @@ TEST(RobustCommand, OutWritesTheSamplesBehindTheHistogramsAndTheScatter) {
   while (std::getline(data, line)) {
     std::istringstream fields(line);
     std::vector<double> v;
-    for (double x; fields >> x;) v.push_back(x);
+    // std::stod, not operator>>: an untrimmed sample's margins are "NaN".
+    for (std::string x; fields >> x;) v.push_back(std::stod(x));
     ASSERT_EQ(v.size(), 4u + 13u + 2u) << line;
     EXPECT_EQ(v[0], static_cast<double>(rows.size()));
     EXPECT_EQ(v[1] == 1.0, v[2] == 1.0) << line;
@@ -151,11 +153,18 @@ TEST(RobustCommand, OutWritesTheSamplesBehindTheHistogramsAndTheScatter) {
   ASSERT_EQ(rows.size(), 300u);
   EXPECT_EQ(passed, j["monte_carlo"]["passed"].get<int>());
   // The covariance of each scatter coordinate with the margin has the sign of the reported
-  // correlation.
+  // correlation (over the samples that have a margin: an untrimmed one's is NaN).
   double mean_m = 0.0;
-  for (const auto& v : rows) mean_m += v[3] / 300.0;
+  int with_margin = 0;
+  for (const auto& v : rows) {
+    if (!std::isfinite(v[3])) continue;
+    mean_m += v[3];
+    ++with_margin;
+  }
+  mean_m /= with_margin;
   double sxa = 0.0, sxb = 0.0;
   for (const auto& v : rows) {
+    if (!std::isfinite(v[3])) continue;
     sxa += v[v.size() - 2] * (v[3] - mean_m);
     sxb += v[v.size() - 1] * (v[3] - mean_m);
   }
