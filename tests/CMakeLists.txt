@@ -29,6 +29,7 @@ set(MORPHFQ_TEST_SOURCES
   core/polynomial_test.cpp
   fit/surface_fit_test.cpp
   io/bad_problems_test.cpp
+  io/gnuplot_escape_test.cpp
   io/interrupt_cleanup_test.cpp
   io/output_set_test.cpp
   io/problem_test.cpp

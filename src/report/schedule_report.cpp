@@ -494,7 +494,9 @@ std::string schedule_gnuplot_script(const ScheduleResult& result, const std::str
     } else {
       s << "set autoscale y\n";
     }
-    s << "set ylabel '" << quantity_label(names[q]) << "'\nplot ";
+    // Double quotes: gnuplot_escape's backslashes only reach the enhanced-text parser from a
+    // double-quoted string (in single quotes "Tf_s" would print as "Tf\" with subscript s).
+    s << "set ylabel \"" << quantity_label(names[q]) << "\"\nplot ";
     for (std::size_t j = 0; j < nh; ++j) {
       const char* colour = kColours[j % kColourCount];
       if (j) s << ", \\\n     ";

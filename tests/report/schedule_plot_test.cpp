@@ -102,5 +102,15 @@ TEST(SchedulePlot, MarginPanelLeavesRoomBelowTheLevel1Line) {
   EXPECT_NEAR(high, 0.44, 1e-9);
 }
 
+// A gain's ylabel reaches gnuplot in double quotes with the underscore escaped (in single
+// quotes the escape would print a backslash and make "s" a subscript).
+TEST(SchedulePlot, GainLabelsWithUnderscoresAreDoubleQuotedAndEscaped) {
+  ScheduleResult r = schedule(0.1, 0.6);
+  r.fit.quantities.push_back({"Tf_s", 0.0, 1.0});
+  const std::string script = schedule_gnuplot_script(r, "g", "f", "v", "S");
+  EXPECT_TRUE(contains(script, "set ylabel \"Tf\\\\_s\"")) << script;
+  EXPECT_FALSE(contains(script, "set ylabel 'Tf")) << script;
+}
+
 }  // namespace
 }  // namespace morphfq

@@ -6,7 +6,9 @@
 namespace morphfq {
 
 /// Text for a double-quoted gnuplot enhanced-text string: the operators _ ^ @ & ~ { } and the
-/// backslash escaped so they print as themselves, the quote escaped for the string.
+/// backslash escaped so they print as themselves ("Tf_s" gives Tf\\_s), the quote escaped for
+/// the string. Only for double-quoted strings: gnuplot keeps a single-quoted string's
+/// backslashes, so there the escape itself would print.
 std::string gnuplot_escape(const std::string& text);
 
 /// True when a `gnuplot` executable is on PATH.
