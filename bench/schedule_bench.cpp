@@ -1,7 +1,8 @@
 // Morphing schedule synthesis on the default problem's 9 x 5 envelope (40-80 m/s, 0-4000 m):
 // the grid designs by continuation, the Ceres fit and the verification at 17 x 9 points, with
 // and without the transition simulation; the same envelope with design.objective min_drag (as
-// problems/morphing_min_drag.yaml). One thread (the goal: under 2 s on one core). And what the
+// problems/morphing_min_drag.yaml), and the shipped problems/morphing_min_drag.yaml itself.
+// One thread (the goal: under 2 s on one core). And what the
 // schedule command adds after it on the shipped problems/morphing_min_drag.yaml: the benefit
 // (the unmorphed aircraft's own gain design at every grid and verification point), with the
 // warm start from the scheduled gains (Arg 150) and with full designs everywhere (Arg 0).
@@ -15,15 +16,9 @@
 
 namespace {
 
-void run_schedule(benchmark::State& state, bool transition,
-                  morphfq::DesignObjective objective = morphfq::DesignObjective::max_margin) {
-  morphfq::Problem problem = morphfq::default_problem();
-  problem.design.objective = objective;
-  if (objective != morphfq::DesignObjective::max_margin) {
-    // As problems/morphing_min_drag.yaml: the bilinear schedule with a margin reserve.
-    problem.envelope.schedule = morphfq::ScheduleForm::bilinear;
-    problem.envelope.margin_reserve = 0.03;
-  }
+// Synthesises `problem`'s schedule once an iteration (one thread); `what` labels the run.
+void run_problem_schedule(benchmark::State& state, const morphfq::Problem& problem, bool transition,
+                          const std::string& what) {
   const morphfq::AircraftModel model = morphfq::AircraftModel::from_problem(problem);
   morphfq::ScheduleOptions options = morphfq::schedule_options_from_problem(problem);
   options.transition.enabled = transition;
@@ -38,15 +33,35 @@ void run_schedule(benchmark::State& state, bool transition,
   state.counters["evaluations"] = evaluations;
   state.counters["level1_points"] = level1;
   state.counters["verification_failures"] = failures;
-  state.SetLabel(morphfq::to_string(objective) +
-                 (transition ? ": 9x5 designs + fit + 17x9 verification + transition"
-                             : ": 9x5 designs + fit + 17x9 verification"));
+  state.SetLabel(morphfq::to_string(problem.design.objective) + ": " + what +
+                 (transition ? " + transition" : ""));
+}
+
+void run_schedule(benchmark::State& state, bool transition,
+                  morphfq::DesignObjective objective = morphfq::DesignObjective::max_margin) {
+  morphfq::Problem problem = morphfq::default_problem();
+  problem.design.objective = objective;
+  if (objective != morphfq::DesignObjective::max_margin) {
+    // As problems/morphing_min_drag.yaml: the bilinear schedule with a margin reserve.
+    problem.envelope.schedule = morphfq::ScheduleForm::bilinear;
+    problem.envelope.margin_reserve = 0.03;
+  }
+  run_problem_schedule(state, problem, transition, "9x5 designs + fit + 17x9 verification");
 }
 
 void BM_DefaultSchedule(benchmark::State& state) { run_schedule(state, true); }
 void BM_DefaultScheduleWithoutTransition(benchmark::State& state) { run_schedule(state, false); }
 void BM_MinDragSchedule(benchmark::State& state) {
   run_schedule(state, true, morphfq::DesignObjective::min_drag);
+}
+// The shipped problem itself (its envelope, schedule form, reserve and transition as written),
+// what `morphfq schedule problems/morphing_min_drag.yaml` synthesises before the benefit.
+void BM_ShippedMinDragSchedule(benchmark::State& state) {
+  const morphfq::Problem problem =
+      morphfq::load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_min_drag.yaml");
+  const morphfq::ScheduleOptions options = morphfq::schedule_options_from_problem(problem);
+  run_problem_schedule(state, problem, options.transition.enabled,
+                       "problems/morphing_min_drag.yaml, designs + fit + verification");
 }
 
 void BM_ScheduleBenefit(benchmark::State& state) {
@@ -75,6 +90,7 @@ void BM_ScheduleBenefit(benchmark::State& state) {
 BENCHMARK(BM_DefaultSchedule)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DefaultScheduleWithoutTransition)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_MinDragSchedule)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ShippedMinDragSchedule)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_ScheduleBenefit)->Arg(150)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
