@@ -102,7 +102,8 @@ std::string morphing_map_csv(const MorphingMap& map) {
       out << ',' << p.level_phugoid << ',' << p.level_short_period << ',' << p.level << ','
           << map_csv_number(p.margin) << ",\n";
     } else {
-      out << ",,,,,,,,,,,,," << map_csv_text(p.reason) << '\n';
+      // The 12 figure cells alpha_deg .. margin empty, then the reason.
+      out << std::string(13, ',') << map_csv_text(p.reason) << '\n';
     }
   }
   return out.str();
