@@ -16,6 +16,7 @@ set(MORPHFQ_TEST_SOURCES
   analysis/mode_naming_test.cpp
   analysis/modes_polynomial_test.cpp
   analysis/modes_test.cpp
+  analysis/morphing_map_test.cpp
   analysis/routh_hurwitz_test.cpp
   analysis/step_info_test.cpp
   cli/cli_test.cpp
@@ -28,6 +29,7 @@ set(MORPHFQ_TEST_SOURCES
   core/polynomial_test.cpp
   fit/surface_fit_test.cpp
   io/bad_problems_test.cpp
+  io/gnuplot_escape_test.cpp
   io/interrupt_cleanup_test.cpp
   io/output_set_test.cpp
   io/problem_test.cpp
@@ -43,6 +45,7 @@ set(MORPHFQ_TEST_SOURCES
   robust/clearance_statistics_test.cpp
   robust/monte_carlo_test.cpp
   robust/robust_command_test.cpp
+  robust/robust_samples_data_test.cpp
   robust/uncertainty_test.cpp
   schedule/morphing_benefit_test.cpp
   schedule/drag_schedule_test.cpp
