@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/csv_text.hpp"
 #include "morphfq/core/error.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/io/gnuplot.hpp"
@@ -74,17 +75,6 @@ std::string map_csv_number(double value) {
   return buffer;
 }
 
-// A map CSV text cell, double-quoted (inner quotes doubled) when it holds a comma or quote.
-std::string map_csv_text(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char ch : text) {
-    if (ch == '"') quoted += '"';
-    quoted += ch;
-  }
-  return quoted + "\"";
-}
-
 }  // namespace
 
 std::string morphing_map_csv(const MorphingMap& map) {
@@ -103,7 +93,7 @@ std::string morphing_map_csv(const MorphingMap& map) {
           << map_csv_number(p.margin) << ",\n";
     } else {
       // The 12 figure cells alpha_deg .. margin empty, then the reason.
-      out << std::string(13, ',') << map_csv_text(p.reason) << '\n';
+      out << std::string(13, ',') << detail::csv_text(p.reason) << '\n';
     }
   }
   return out.str();

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv_text.hpp"
 #include "core/json_number.hpp"
 #include "morphfq/control/design.hpp"
 #include "morphfq/core/error.hpp"
@@ -43,22 +44,13 @@ double median(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+using detail::csv_text;
 using detail::number;  // non-finite as null
 
 std::string expectation_text(const std::optional<Expectation>& expected, double min_margin) {
   if (!expected) return "none";
   if (*expected != Expectation::level1) return to_string(*expected);
   return "level1, margin >= " + fmt("%.3g", min_margin);
-}
-
-std::string csv_cell(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char ch : text) {
-    if (ch == '"') quoted += '"';
-    quoted += ch;
-  }
-  return quoted + "\"";
 }
 
 // The figures of one design result, copied into its row.
@@ -407,16 +399,16 @@ std::string benchmark_csv(const BenchmarkReport& report) {
   out.precision(10);
   for (const BenchmarkRow& row : report.rows) {
     const Gains& g = row.gains;
-    out << csv_cell(row.problem) << ',' << csv_cell(row.path) << ',' << row.algorithms.global << ','
+    out << csv_text(row.problem) << ',' << csv_text(row.path) << ',' << row.algorithms.global << ','
         << row.algorithms.local << ',' << (row.default_algorithm ? "true" : "false") << ','
         << (row.expected ? to_string(*row.expected) : "none") << ',' << row.expected_min_margin
         << ',' << to_string(row.outcome) << ',' << (row.met ? "true" : "false") << ','
         << (std::isfinite(row.margin) ? fmt("%.10g", row.margin) : "") << ',' << row.objective
-        << ',' << row.objective_name << ',' << row.best_level << ',' << csv_cell(row.limiting)
-        << ',' << csv_cell(row.failed_requirement) << ',' << row.lambda << ',' << row.rho << ',';
+        << ',' << row.objective_name << ',' << row.best_level << ',' << csv_text(row.limiting)
+        << ',' << csv_text(row.failed_requirement) << ',' << row.lambda << ',' << row.rho << ',';
     for (const GainInfo& gain : kGainTable) out << g.*(gain.gain) << ',';
-    out << row.evaluations << ',' << csv_cell(row.nlopt_result) << ',' << row.median_time_s << ','
-        << row.times_s.size() << ',' << row.validation.verdict() << ',' << csv_cell(row.error)
+    out << row.evaluations << ',' << csv_text(row.nlopt_result) << ',' << row.median_time_s << ','
+        << row.times_s.size() << ',' << row.validation.verdict() << ',' << csv_text(row.error)
         << '\n';
   }
   return out.str();
