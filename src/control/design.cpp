@@ -448,6 +448,74 @@ void judge_response(const OpenLoopResult& open, const DesignOptions& o, const Ga
   e.response_met = e.response_margin >= 0.0;
 }
 
+// The flying-quality margins of the candidate's closed loop (MIL-F-8785C modal checks, and the
+// equivalent-system fit when requirements.equivalent_system asks for it).
+void judge_flying_qualities(const OpenLoopResult& open, const DesignOptions& o, const Gains& gains,
+                            const ClosedLoopAnalysis& cl, std::optional<LoesParameters>* loes_warm,
+                            CandidateEvaluation& e) {
+  const FlyingQualities& q = cl.qualities;
+  const auto checks = q.checks();
+  e.quality_margin = kMarginClamp;
+  for (int i = 0; i < 4; ++i) {
+    e.quality_margins[i] = checks[i]->required ? clamp_margin(checks[i]->margin) : kMarginClamp;
+    e.quality_values[i] = checks[i]->value;
+    if (checks[i]->required) e.quality_margin = std::min(e.quality_margin, e.quality_margins[i]);
+  }
+  e.level = q.level;
+  e.level1 = q.level == 1;
+  if (o.requirements.equivalent_system) {
+    e.equivalent_system_margin = -kMarginClamp;
+    e.level = kWorseThanLevel3;
+    e.level1 = false;
+    if (e.stable) {
+      const LoesParameters* warm = loes_warm && *loes_warm ? &**loes_warm : nullptr;
+      const EquivalentSystemResult es =
+          closed_loop_equivalent_system(open, o.controller, gains, o.requirements,
+                                        equivalent_system_options(o.requirements), warm);
+      if (loes_warm) *loes_warm = es.fit.parameters;
+      e.equivalent_system_margin = clamp_margin(es.qualities.margin);
+      e.level = std::max(q.level, es.qualities.valid ? es.qualities.level : kWorseThanLevel3);
+      e.level1 = q.level == 1 && es.qualities.level1();
+    }
+    e.quality_margin = std::min(e.quality_margin, e.equivalent_system_margin);
+  }
+}
+
+// The loop margins, normalised, and the design margin so far: the least of the flying-quality,
+// decay and (when required) loop margins.
+void judge_loop_margins(const ClosedLoopAnalysis& cl, const DesignOptions& o,
+                        CandidateEvaluation& e) {
+  e.gain_margin_db = cl.margins.gain_margin_db;
+  e.phase_margin_deg = cl.margins.phase_margin_deg;
+  e.gain_margin_normalised =
+      clamp_margin((std::abs(e.gain_margin_db) - o.min_gain_margin_db) / o.min_gain_margin_db);
+  // MIL-F-9490D 3.1.3.6 states both margins as +- values: two-sided for both.
+  e.phase_margin_normalised = clamp_margin((std::abs(e.phase_margin_deg) - o.min_phase_margin_deg) /
+                                           o.min_phase_margin_deg);
+  e.loop_margins_met =
+      !o.require_loop_margins || (std::abs(e.gain_margin_db) >= o.min_gain_margin_db &&
+                                  std::abs(e.phase_margin_deg) >= o.min_phase_margin_deg);
+  e.margin = std::min(e.quality_margin, e.decay_margin);
+  if (o.require_loop_margins) {
+    e.margin = std::min({e.margin, e.gain_margin_normalised, e.phase_margin_normalised});
+  }
+}
+
+// The command-response margins (requirements.command_response), folded into the design margin.
+void judge_command_response(const ClosedLoopAnalysis& cl, const DesignOptions& o,
+                            CandidateEvaluation& e) {
+  const CommandResponseRequirement& tracking = o.requirements.command_response;
+  if (tracks_command(o)) {
+    e.command = cl.command;
+    const auto command = command_response_margins(cl.command, tracking);
+    for (int k = 0; k < kCommandMarginCount; ++k) {
+      e.command_margins[k] = command[k];
+      e.margin = std::min(e.margin, command[k]);
+      e.command_response_met = e.command_response_met && command[k] >= 0.0;
+    }
+  }
+}
+
 // Evaluation with the box precomputed. `regular` receives the anchor and extra penalty.
 // `loes_warm` (requirements.equivalent_system): the previous candidate's LOES, the start of
 // this candidate's single-solve fit, and replaced by it; null or empty: the multi-start fit.
@@ -499,56 +567,9 @@ CandidateEvaluation evaluate(const AircraftModel& model, const DesignOptions& o,
   e.stable = std::isfinite(e.max_real_part) && e.max_real_part < 0.0 &&
              e.max_real_part <= -o.min_decay_rate_1_s;
   e.decay_margin = decay_margin(e.max_real_part, o.min_decay_rate_1_s);
-  const FlyingQualities& q = cl.qualities;
-  const auto checks = q.checks();
-  e.quality_margin = kMarginClamp;
-  for (int i = 0; i < 4; ++i) {
-    e.quality_margins[i] = checks[i]->required ? clamp_margin(checks[i]->margin) : kMarginClamp;
-    e.quality_values[i] = checks[i]->value;
-    if (checks[i]->required) e.quality_margin = std::min(e.quality_margin, e.quality_margins[i]);
-  }
-  e.level = q.level;
-  e.level1 = q.level == 1;
-  if (o.requirements.equivalent_system) {
-    e.equivalent_system_margin = -kMarginClamp;
-    e.level = kWorseThanLevel3;
-    e.level1 = false;
-    if (e.stable) {
-      const LoesParameters* warm = loes_warm && *loes_warm ? &**loes_warm : nullptr;
-      const EquivalentSystemResult es =
-          closed_loop_equivalent_system(open, o.controller, candidate.gains, o.requirements,
-                                        equivalent_system_options(o.requirements), warm);
-      if (loes_warm) *loes_warm = es.fit.parameters;
-      e.equivalent_system_margin = clamp_margin(es.qualities.margin);
-      e.level = std::max(q.level, es.qualities.valid ? es.qualities.level : kWorseThanLevel3);
-      e.level1 = q.level == 1 && es.qualities.level1();
-    }
-    e.quality_margin = std::min(e.quality_margin, e.equivalent_system_margin);
-  }
-  e.gain_margin_db = cl.margins.gain_margin_db;
-  e.phase_margin_deg = cl.margins.phase_margin_deg;
-  e.gain_margin_normalised =
-      clamp_margin((std::abs(e.gain_margin_db) - o.min_gain_margin_db) / o.min_gain_margin_db);
-  // MIL-F-9490D 3.1.3.6 states both margins as +- values: two-sided for both.
-  e.phase_margin_normalised = clamp_margin((std::abs(e.phase_margin_deg) - o.min_phase_margin_deg) /
-                                           o.min_phase_margin_deg);
-  e.loop_margins_met =
-      !o.require_loop_margins || (std::abs(e.gain_margin_db) >= o.min_gain_margin_db &&
-                                  std::abs(e.phase_margin_deg) >= o.min_phase_margin_deg);
-  e.margin = std::min(e.quality_margin, e.decay_margin);
-  if (o.require_loop_margins) {
-    e.margin = std::min({e.margin, e.gain_margin_normalised, e.phase_margin_normalised});
-  }
-  const CommandResponseRequirement& tracking = o.requirements.command_response;
-  if (tracks_command(o)) {
-    e.command = cl.command;
-    const auto command = command_response_margins(cl.command, tracking);
-    for (int k = 0; k < kCommandMarginCount; ++k) {
-      e.command_margins[k] = command[k];
-      e.margin = std::min(e.margin, command[k]);
-      e.command_response_met = e.command_response_met && command[k] >= 0.0;
-    }
-  }
+  judge_flying_qualities(open, o, candidate.gains, cl, loes_warm, e);
+  judge_loop_margins(cl, o, e);
+  judge_command_response(cl, o, e);
   if (o.requirements.bandwidth || o.requirements.closed_loop_poles.required) {
     judge_response(open, o, candidate.gains, cl.modes, e);
     e.margin = std::min(e.margin, e.response_margin);
@@ -1223,24 +1244,15 @@ std::string nlopt_result_text(int code) {
   return std::string(name ? name : "UNKNOWN") + ": " + meaning;
 }
 
-DesignResult design_controller(const AircraftModel& model, const OperatingPoint& point,
-                               const DesignOptions& options) {
-  validate(options);
-  const auto started = Clock::now();
+namespace {
+
+// The global phase, then the local polish of the best distinct points, within the evaluation
+// budget and the time limit (options.global_fraction of each goes to the global phase).
+void run_search(Search& search, const DesignOptions& options, const DesignPoint& initial,
+                Clock::time_point started, OptimizerSummary& s) {
   const GlobalChoice global = global_choice(options);
   const LocalChoice local = local_choice(options);
-  Search search(model, options, point);
-  search.set_archive_size(options.local_starts);
   const Box& box = search.box();
-
-  DesignResult r;
-  OptimizerSummary& s = r.optimizer;
-  s.algorithm = "none";
-  s.local = "none";
-
-  const DesignPoint initial = box.clamped(options.initial ? *options.initial : box.base);
-  search.evaluate_point(initial);
-
   if (search.dimension() > 0) {
     const auto deadline = started + std::chrono::duration_cast<Clock::duration>(
                                         std::chrono::duration<double>(options.time_limit_s));
@@ -1292,24 +1304,12 @@ DesignResult design_controller(const AircraftModel& model, const OperatingPoint&
     s.result = static_cast<int>(nlopt::SUCCESS);
     s.result_text = "nothing to design: morphing and gains are all fixed; the point was evaluated";
   }
-  s.evaluations = search.evaluations();
+}
 
-  // The best point, re-evaluated with the full analysis for the report.
-  r.evaluation = *search.best();
-  r.design = r.evaluation.point;
-  OperatingPoint design_point = point;
-  design_point.lambda = r.design.lambda;
-  design_point.rho = r.design.rho;
-  r.open_loop = evaluate_open_loop(model, design_point, options.requirements);
-  if (r.open_loop.ok()) {
-    r.closed_loop =
-        evaluate_closed_loop(r.open_loop, options.controller, r.design.gains, options.requirements);
-    r.best_level = r.closed_loop.qualities.level;
-  }
-  r.feasible = r.evaluation.feasible;
-  r.objective = r.evaluation.objective;
-  r.margin = r.evaluation.margin;
-  r.limiting = limiting_name(r.evaluation, r.closed_loop, options);
+// The design's one-line verdict: where it is and what limits it, or why no Level-1 design was
+// found (fills the failed requirement through explain_failure).
+void set_design_message(DesignResult& r, const DesignOptions& options, Clock::time_point started) {
+  const OptimizerSummary& s = r.optimizer;
   const std::string where = describe_point(r.design, options.controller);
   if (r.feasible) {
     r.message = "Level-1 design found (" + to_string(options.requirements.category) +
@@ -1342,6 +1342,46 @@ DesignResult design_controller(const AircraftModel& model, const OperatingPoint&
                 " at " + where + "; cannot meet " + r.failed_requirement + ": " +
                 r.failed_requirement_text;
   }
+}
+
+}  // namespace
+
+DesignResult design_controller(const AircraftModel& model, const OperatingPoint& point,
+                               const DesignOptions& options) {
+  validate(options);
+  const auto started = Clock::now();
+  Search search(model, options, point);
+  search.set_archive_size(options.local_starts);
+  const Box& box = search.box();
+
+  DesignResult r;
+  OptimizerSummary& s = r.optimizer;
+  s.algorithm = "none";
+  s.local = "none";
+
+  const DesignPoint initial = box.clamped(options.initial ? *options.initial : box.base);
+  search.evaluate_point(initial);
+
+  run_search(search, options, initial, started, s);
+  s.evaluations = search.evaluations();
+
+  // The best point, re-evaluated with the full analysis for the report.
+  r.evaluation = *search.best();
+  r.design = r.evaluation.point;
+  OperatingPoint design_point = point;
+  design_point.lambda = r.design.lambda;
+  design_point.rho = r.design.rho;
+  r.open_loop = evaluate_open_loop(model, design_point, options.requirements);
+  if (r.open_loop.ok()) {
+    r.closed_loop =
+        evaluate_closed_loop(r.open_loop, options.controller, r.design.gains, options.requirements);
+    r.best_level = r.closed_loop.qualities.level;
+  }
+  r.feasible = r.evaluation.feasible;
+  r.objective = r.evaluation.objective;
+  r.margin = r.evaluation.margin;
+  r.limiting = limiting_name(r.evaluation, r.closed_loop, options);
+  set_design_message(r, options, started);
   s.time_s = std::chrono::duration<double>(Clock::now() - started).count();
   return r;
 }
