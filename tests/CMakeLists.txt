@@ -129,4 +129,9 @@ if(MORPHFQ_TEST_PYTHON)
   add_test(NAME long_functions_script
            COMMAND ${MORPHFQ_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tools/long_functions_test.py
                    ${PROJECT_SOURCE_DIR})
+  # And on the project itself: a function over 80 lines in src/ or include/ without a
+  # `Long function: <reason>` comment fails the test suite.
+  add_test(NAME long_functions_in_tree
+           COMMAND ${MORPHFQ_TEST_PYTHON} ${PROJECT_SOURCE_DIR}/tools/long_functions.py
+                   ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/include)
 endif()
