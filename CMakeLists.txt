@@ -150,6 +150,10 @@ if(MORPHFQ_UNITY_BUILD)
   # In a batch every source is an included file, so GCC takes a pimpl whose member type is
   # file-local (simulation.cpp's LinearSimulator::Impl) for a header defect; it is not one.
   target_compile_options(morphfq PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+  # The linearisation's forward-mode derivatives are inlined only in a unit of their own: in a
+  # batch GCC's unit-growth limits stop the inlining and BM_Linearize went from 142 to 606 ns
+  # (BM_Map101 12.7 -> 16.1 ms). Hot code that loses its inlining in a batch is listed here.
+  set_source_files_properties(src/model/linearize.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
 
 set(MORPHFQ_CLI_SOURCES
