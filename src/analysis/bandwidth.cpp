@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include "morphfq/core/eigen_decomposition.hpp"
 #include "morphfq/core/units.hpp"
 
 namespace morphfq {
@@ -168,10 +169,10 @@ void assess_bandwidth(BandwidthResult& r, FlightCategory category) {
 }
 
 ComplexResponse theta_response(const CommandPath& path) {
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(path.A, true);
-  const Eigen::VectorXcd poles = solver.eigenvalues();
-  const Eigen::MatrixXcd right = solver.eigenvectors();
-  const Eigen::MatrixXcd left = right.inverse();
+  const EigenDecomposition eigen = eigen_decomposition(path.A);
+  const Eigen::VectorXcd& poles = eigen.values;
+  const Eigen::MatrixXcd& right = eigen.right;
+  const Eigen::MatrixXcd& left = eigen.left;
   const Eigen::VectorXcd residues = (path.c_theta.cast<std::complex<double>>() * right)
                                         .transpose()
                                         .cwiseProduct(left * path.b.cast<std::complex<double>>());

@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "morphfq/analysis/modes.hpp"
+#include "morphfq/core/eigen_decomposition.hpp"
 
 namespace morphfq {
 
@@ -39,10 +40,10 @@ PhugoidPart phugoid_part(const CommandPath& path) {
   if (!modes.phugoid.found) return part;
   std::vector<std::complex<double>> roots{modes.phugoid.root1};
   if (!modes.phugoid.single_root) roots.push_back(modes.phugoid.root2);
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(path.A, true);
-  const Eigen::VectorXcd s = solver.eigenvalues();
-  const Eigen::MatrixXcd right = solver.eigenvectors();
-  const Eigen::MatrixXcd left = right.inverse();
+  const EigenDecomposition eigen = eigen_decomposition(path.A);
+  const Eigen::VectorXcd& s = eigen.values;
+  const Eigen::MatrixXcd& right = eigen.right;
+  const Eigen::MatrixXcd& left = eigen.left;
   part.poles.resize(Eigen::Index(roots.size()));
   part.q_residues.resize(part.poles.size());
   part.theta_residues.resize(part.poles.size());
