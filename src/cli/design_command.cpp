@@ -49,8 +49,14 @@ std::pair<double, double> parse_morphing(const std::string& text) {
           checked_option("--fix-morphing rho", rho, 0.0, 1.0)};
 }
 
+// A pair as wn and zeta; a lone real root (the non-oscillatory phugoid of attitude hold) as
+// the root and its time constant T = -1/s, which say more than its zeta of 1.
 std::string mode_cell(const Mode& m) {
   if (!m.found) return "-";
+  if (m.single_root) {
+    const double s = m.root1.real();
+    return s < 0.0 ? format("real %.4g  T %.3g s", s, -1.0 / s) : format("real %+.4g", s);
+  }
   return format("wn %.3f  zeta %.3f", m.wn_rad_s, m.zeta);
 }
 
@@ -87,6 +93,16 @@ void print_verdict(const Problem& problem, const DesignResult& r, const DesignOp
   }
 }
 
+// A check as value (level, margin). The phugoid damping of a lone real root is 1 by
+// definition (MIL-F-8785C 3.2.1.2 asks zeta_p of an oscillation): its margin is shown as
+// "real root" rather than as a number like +24 that never limits the design.
+std::string closed_check_cell(const QualityCheck& check, const Mode& phugoid) {
+  if (check.name == std::string_view("phugoid_damping") && phugoid.found && phugoid.single_root) {
+    return format("real root (L%d, pole table)", check.level);
+  }
+  return format("%.4g (L%d, %+.2f)", check.value, check.level, check.margin);
+}
+
 // Open and closed loop side by side: the modes, each required check, the level and the loop
 // margins (only when the design point trims).
 void print_qualities_table(const DesignResult& r, const DesignOptions& options) {
@@ -106,8 +122,7 @@ void print_qualities_table(const DesignResult& r, const DesignOptions& options) 
     table.add_row({std::string(closed_checks[i]->name),
                    format("%.4g (L%d, %+.2f)", open_checks[i]->value, open_checks[i]->level,
                           open_checks[i]->margin),
-                   format("%.4g (L%d, %+.2f)", closed_checks[i]->value, closed_checks[i]->level,
-                          closed_checks[i]->margin),
+                   closed_check_cell(*closed_checks[i], r.closed_loop.modes.phugoid),
                    closed_checks[i]->requirement()});
   }
   table.add_row({"level", level_name(o.level), level_name(c.level), ""});

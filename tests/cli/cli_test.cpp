@@ -1,6 +1,7 @@
 // The command line: exit codes, the documented JSON keys, errors that name their cause.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -100,6 +101,25 @@ TEST(Cli, AnalyzeJsonJudgesEveryClosedLoopPoleAndTheBandwidth) {
   }
   EXPECT_EQ(j["bandwidth"]["input"], "delta_pilot");
   EXPECT_TRUE(j.contains("dropback"));
+}
+
+// The default design's closed-loop phugoid is the lone speed root of attitude hold: the
+// summary shows the root and its time constant T = -1/s (taken here from the JSON's root),
+// not a zeta of 1 with a margin that never limits the design.
+TEST(Cli, DesignSummaryShowsALoneRealPhugoidAsRootAndTimeConstant) {
+  const auto json_run = run_cli("design --json --no-validation");
+  ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
+  const json phugoid = json::parse(json_run.out)["closed_loop"]["modes"]["phugoid"];
+  ASSERT_TRUE(phugoid["single_root"].get<bool>());
+  const double root = phugoid["roots"][0]["re"].get<double>();
+  ASSERT_LT(root, 0.0);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "real %.4g  T %.3g s", root, -1.0 / root);
+  const auto run = run_cli("design --no-validation");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find(expected), std::string::npos) << expected << "\n" << run.out;
+  EXPECT_NE(run.out.find("real root (L1, pole table)"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("+24.00"), std::string::npos) << run.out;
 }
 
 TEST(Cli, AnalyzeSeedConditionExitsOneNamingTheLift) {
