@@ -124,6 +124,7 @@ set(MORPHFQ_SOURCES
   src/robust/sensitivity.cpp
   src/robust/uncertainty.cpp
   src/robust/worst_case.cpp
+  src/schedule/gain_regularisation.cpp
   src/schedule/morphing_benefit.cpp
   src/schedule/pinned_bounds.cpp
   src/schedule/schedule_benefit.cpp

@@ -21,6 +21,7 @@
 #include "morphfq/model/atmosphere.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
 #include "morphfq/model/trim.hpp"
+#include "morphfq/schedule/gain_regularisation.hpp"
 #include "morphfq/simulation/actuator.hpp"
 #include "morphfq/simulation/discrete_pid.hpp"
 
@@ -174,7 +175,10 @@ bool better(const DesignResult& a, const DesignResult& b) {
 // every Level-1 gain set at the least-drag shape is optimal. Of those the schedule takes the
 // gains of the largest design margin (a local max_margin search over the gains at the
 // designed lambda, rho, anchored at the neighbours' gains): a schedule fitted through them
-// keeps its margin between the grid points, where gains on the margin floor would not.
+// keeps its margin between the grid points, where gains on the margin floor would not. The
+// tie-break (gain_regularisation.hpp) keeps the margin half a cell away and the gains small;
+// the stage's result replaces the shape's gains when it keeps the grid floor and scores no
+// worse by the stage's own penalised objective.
 DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions& o,
                                const OperatingPoint& base, DesignResult shape,
                                const DesignPoint& anchor, double anchor_weight, int& evaluations) {
@@ -192,9 +196,14 @@ DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions
     g.anchor = anchor;
     g.anchor_weight = anchor_weight;
   }
+  g.extra_penalty = gain_stage_penalty(model, o, g, point, &evaluations);
   DesignResult gains = design_controller(model, point, g);
   evaluations += gains.optimizer.evaluations;
-  if (!gains.feasible || gains.margin < shape.margin) return shape;
+  const double floor = o.design.required_margin + o.envelope.margin_reserve;
+  const double shape_value = evaluate_candidate(model, g, point, shape.design).penalised;
+  if (!gains.feasible || gains.margin < floor || gains.evaluation.penalised > shape_value) {
+    return shape;
+  }
   // Reported as the performance design it is (objective, drag) with the better gains.
   gains.objective = shape.objective;
   gains.evaluation.objective = shape.evaluation.objective;
@@ -651,6 +660,13 @@ void validate(const ScheduleOptions& o) {
   }
   if (o.continuation_evaluations < 1) {
     fail("schedule.continuation_evaluations", o.continuation_evaluations, "must be >= 1");
+  }
+  if (!(o.gain_neighbourhood_weight >= 0.0) || !std::isfinite(o.gain_neighbourhood_weight)) {
+    fail("schedule.gain_neighbourhood_weight", o.gain_neighbourhood_weight,
+         "must be a finite number >= 0");
+  }
+  if (!(o.gain_effort_weight >= 0.0) || !std::isfinite(o.gain_effort_weight)) {
+    fail("schedule.gain_effort_weight", o.gain_effort_weight, "must be a finite number >= 0");
   }
   if (o.threads < 1 || o.threads > kMaxThreads)
     fail("schedule.threads (--jobs)", o.threads, "must lie in [1, 256]");

@@ -65,6 +65,13 @@ struct ScheduleOptions {
   /// (independent designs, for comparison).
   bool continuation = true;
   int first_point_evaluations = 1500;  ///< >= 1
+  /// min_drag / min_power: the gains stage's tie-break (schedule/gain_regularisation.hpp):
+  /// the weight on the margin shortfall below required_margin + margin_reserve half a grid
+  /// cell away (0: off), >= 0, and the weight on the gain effort sum (K / K_upper)^2 (0:
+  /// off), >= 0. The defaults keep problems/morphing_min_drag.yaml off its Ki box and
+  /// verifying (docs/schedule.md "The gains stage").
+  double gain_neighbourhood_weight = 1.0;
+  double gain_effort_weight = 0.03;
   int continuation_evaluations = 250;  ///< >= 1
   int threads = 1;                     ///< worker threads (>= 1); the result does not depend on it
   int fit_degree = 2;  ///< total degree of the fitted polynomials in normalised (V, h), [0, 6]
