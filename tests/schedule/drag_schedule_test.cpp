@@ -4,6 +4,7 @@
 #include "morphfq/io/mat_export.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/report/schedule_report.hpp"
+#include "morphfq/schedule/pinned_bounds.hpp"
 #include "morphfq/schedule/schedule.hpp"
 #include "morphfq/schedule/single_point_check.hpp"
 
@@ -107,6 +108,103 @@ TEST(DragSchedule, EveryGridDesignKeepsTheRequiredMarginAndTheCheckPasses) {
     }
   }
   EXPECT_TRUE(s.result.verification.passed()) << s.result.summary();
+}
+
+// The same grid designed without the gains stage's tie-break (gain_regularisation.hpp: both
+// weights 0), the comparison for the tie-break's effect. Grid designs only.
+const std::vector<SchedulePoint>& unregularised_grid() {
+  static const std::vector<SchedulePoint> grid = [] {
+    ScheduleOptions o = drag_schedule().options;
+    o.gain_neighbourhood_weight = 0.0;
+    o.gain_effort_weight = 0.0;
+    return design_schedule_grid(drag_schedule().model, o);
+  }();
+  return grid;
+}
+
+// The largest |K(i+1, j) - K(i, j)| and |K(i, j+1) - K(i, j)| of one gain over the grid
+// (altitude-major points, as ScheduleResult::points).
+double largest_neighbour_step(const std::vector<SchedulePoint>& points, std::size_t speeds,
+                              const std::string& gain) {
+  const std::size_t altitudes = points.size() / speeds;
+  const auto at = [&](std::size_t i, std::size_t j) {
+    return scheduled_value(points[j * speeds + i].design, gain);
+  };
+  double largest = 0.0;
+  for (std::size_t j = 0; j < altitudes; ++j) {
+    for (std::size_t i = 0; i < speeds; ++i) {
+      if (i + 1 < speeds) largest = std::max(largest, std::abs(at(i + 1, j) - at(i, j)));
+      if (j + 1 < altitudes) largest = std::max(largest, std::abs(at(i, j + 1) - at(i, j)));
+    }
+  }
+  return largest;
+}
+
+// Issue 19: with the Ki box [0, 30] no grid gain sits on a bound, and Ki stays well inside
+// the box (the largest grid Ki below 80 % of the bound, not only off it by the pinned
+// tolerance).
+TEST(DragSchedule, NoGridGainSitsOnABoundOfTheShippedBoxes) {
+  const DragSchedule& s = drag_schedule();
+  EXPECT_EQ(s.problem.controller.Ki.upper, 30.0);
+  double largest_Ki = 0.0;
+  for (const SchedulePoint& p : s.result.points) {
+    EXPECT_TRUE(p.pinned_gains.empty())
+        << p.speed_m_s << " m/s, " << p.altitude_m << " m: " << p.pinned_gains.front();
+    largest_Ki = std::max(largest_Ki, p.design.gains.Ki);
+  }
+  EXPECT_LT(largest_Ki, 0.8 * s.problem.controller.Ki.upper);
+  EXPECT_TRUE(pinned_bounds(s.result).empty());
+}
+
+// Neighbouring grid designs differ by at most a quarter of each gain's box range (Ki: 7.5 of
+// 30); the same grid without the tie-break steps Ki by more than twice the tie-broken
+// schedule's largest step (it wanders along the flat margin to the box).
+TEST(DragSchedule, GainsVarySmoothlyBetweenNeighbouringGridPoints) {
+  const DragSchedule& s = drag_schedule();
+  const std::size_t speeds = s.result.speeds_m_s.size();
+  for (const ScheduledQuantity& q : s.result.fit.quantities) {
+    if (q.name == "lambda" || q.name == "rho") continue;  // the shape follows the drag
+    EXPECT_LE(largest_neighbour_step(s.result.points, speeds, q.name), 0.25 * (q.upper - q.lower))
+        << q.name;
+  }
+  const double step_Ki = largest_neighbour_step(s.result.points, speeds, "Ki");
+  EXPECT_GT(largest_neighbour_step(unregularised_grid(), speeds, "Ki"), 2.0 * step_Ki);
+}
+
+// The tie-break acts on the gains only: every grid design's trim drag is within 0.5 % of the
+// same grid's without it.
+TEST(DragSchedule, TieBreakKeepsTheDragOfEveryGridDesign) {
+  const DragSchedule& s = drag_schedule();
+  const std::vector<SchedulePoint>& plain = unregularised_grid();
+  ASSERT_EQ(plain.size(), s.result.points.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    const SchedulePoint& p = s.result.points[k];
+    ASSERT_TRUE(p.feasible && plain[k].feasible) << p.speed_m_s << " m/s, " << p.altitude_m;
+    EXPECT_NEAR(p.trim.drag_N, plain[k].trim.drag_N, 0.005 * plain[k].trim.drag_N)
+        << p.speed_m_s << " m/s, " << p.altitude_m << " m";
+  }
+}
+
+// Along the middle altitude, every grid design is within 0.5 % of an independent single-point
+// min_drag design from scratch (global search, the problem's budget, the grid's margin reserve:
+// grid_design_setup), where that design finds a feasible point.
+TEST(DragSchedule, TieBrokenGridDesignsAreAsGoodAsIndependentDesignsAlongTheMiddleAltitude) {
+  const DragSchedule& s = drag_schedule();
+  const std::size_t j = s.result.altitudes_m.size() / 2;
+  int compared = 0;
+  for (std::size_t i = 0; i < s.result.speeds_m_s.size(); ++i) {
+    const SchedulePoint& g = s.result.at(static_cast<int>(i), static_cast<int>(j));
+    const GridDesignSetup setup = grid_design_setup(s.model, s.options, g.speed_m_s);
+    const DesignResult single = design_controller(
+        setup.model, schedule_operating_point(s.options, g.speed_m_s, g.altitude_m),
+        setup.options);
+    if (!single.feasible) continue;
+    ++compared;
+    EXPECT_LE(g.trim.drag_N, 1.005 * single.evaluation.drag_N)
+        << g.speed_m_s << " m/s: grid lambda " << g.design.lambda << ", single "
+        << single.design.lambda;
+  }
+  EXPECT_GE(compared, 7);  // of 9
 }
 
 // problems/morphing_constant_power_min_power.yaml: the one-degree-of-freedom PID cannot keep the

@@ -1,0 +1,94 @@
+// The gains stage's tie-break (schedule/gain_regularisation.hpp): its half-cell points and its
+// penalty, against the grid geometry and a penalty computed by hand.
+#include "morphfq/schedule/gain_regularisation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "morphfq/io/problem.hpp"
+
+namespace morphfq {
+namespace {
+
+const std::string kShippedMinDrag = std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_min_drag.yaml";
+
+// The default envelope 40-80 m/s x 0-4000 m on a 9 x 5 grid: cells 5 m/s x 1000 m, so the
+// half-cell points lie 2.5 m/s and 500 m away; a corner keeps the two that stay inside.
+TEST(GainRegularisation, HalfCellPointsLieHalfACellAwayInsideTheEnvelope) {
+  ScheduleOptions o;
+  const std::vector<OperatingPoint> interior = half_cell_points(o, 60.0, 2000.0, 0.3, 0.1);
+  ASSERT_EQ(interior.size(), 4u);
+  EXPECT_DOUBLE_EQ(interior[0].speed_m_s, 62.5);
+  EXPECT_DOUBLE_EQ(interior[1].speed_m_s, 57.5);
+  EXPECT_DOUBLE_EQ(interior[2].altitude_m, 2500.0);
+  EXPECT_DOUBLE_EQ(interior[3].altitude_m, 1500.0);
+  for (const OperatingPoint& p : interior) {
+    EXPECT_EQ(p.lambda, 0.3);
+    EXPECT_EQ(p.rho, 0.1);
+  }
+  // ISA density at 2500 m: rho0 (1 - L h / T0)^(g/(R L) - 1) = 0.95695 kg/m^3.
+  EXPECT_NEAR(interior[2].density_kg_m3,
+              1.225 * std::pow(1.0 - 0.0065 * 2500.0 / 288.15, 9.80665 / (287.053 * 0.0065) - 1.0),
+              1e-3);
+  const std::vector<OperatingPoint> corner = half_cell_points(o, 40.0, 0.0, 0.0, 0.0);
+  ASSERT_EQ(corner.size(), 2u);
+  EXPECT_DOUBLE_EQ(corner[0].speed_m_s, 42.5);
+  EXPECT_DOUBLE_EQ(corner[1].altitude_m, 500.0);
+  o.envelope.altitude_points = 1;  // one altitude: no altitude neighbours
+  EXPECT_EQ(half_cell_points(o, 60.0, 0.0, 0.0, 0.0).size(), 2u);
+}
+
+// With the neighbourhood weight 0 the penalty is the effort term alone: w * sum (K / K_upper)^2
+// over the feedback gains Kp, Ki, Kd of the shipped problem's boxes (5, 30, 2), by hand.
+TEST(GainRegularisation, EffortTermIsTheWeightedSquaredGainsOverTheirBoxes) {
+  const Problem problem = load_problem(kShippedMinDrag);
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  ScheduleOptions o = schedule_options_from_problem(problem);
+  o.gain_neighbourhood_weight = 0.0;
+  o.gain_effort_weight = 0.03;
+  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  DesignPoint candidate;
+  candidate.gains = o.design.controller.gains;
+  candidate.gains.Kp = 2.5;
+  candidate.gains.Ki = 15.0;
+  candidate.gains.Kd = 0.5;
+  candidate.gains.b = 0.4;  // a reference-path term: no effort
+  int evaluations = 0;
+  const auto penalty = gain_stage_penalty(model, o, o.design, point, &evaluations);
+  const double by_hand = 0.03 * (std::pow(2.5 / 5.0, 2) + std::pow(15.0 / 30.0, 2) +
+                                 std::pow(0.5 / 2.0, 2));
+  EXPECT_NEAR(penalty(candidate), by_hand, 1e-15);
+  EXPECT_EQ(evaluations, 0);  // no half-cell evaluation without its weight
+}
+
+// The neighbourhood term: zero for gains that keep required_margin + margin_reserve half a
+// cell away, and w * (floor - m) summed over the half-cell points otherwise, m from
+// evaluate_candidate at each point (four evaluations counted per call).
+TEST(GainRegularisation, NeighbourhoodTermIsTheMarginShortfallHalfACellAway) {
+  const Problem problem = load_problem(kShippedMinDrag);
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  ScheduleOptions o = schedule_options_from_problem(problem);
+  o.gain_effort_weight = 0.0;
+  o.gain_neighbourhood_weight = 2.0;
+  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  DesignPoint weak;  // the one-degree-of-freedom PID's default gains: far below the floor
+  weak.gains = o.design.controller.gains;
+  int evaluations = 0;
+  const auto penalty = gain_stage_penalty(model, o, o.design, point, &evaluations);
+  const double floor = o.design.required_margin + o.envelope.margin_reserve;
+  double expected = 0.0;
+  for (const OperatingPoint& p : half_cell_points(o, 60.0, 2000.0, 0.0, 0.0)) {
+    const CandidateEvaluation e = evaluate_candidate(model, o.design, p, weak);
+    ASSERT_TRUE(e.trimmed);
+    expected += 2.0 * std::max(0.0, floor - e.margin);
+  }
+  EXPECT_GT(expected, 0.0);
+  EXPECT_NEAR(penalty(weak), expected, 1e-12);
+  EXPECT_EQ(evaluations, 4);
+}
+
+}  // namespace
+}  // namespace morphfq
