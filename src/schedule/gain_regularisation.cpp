@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 namespace morphfq {
@@ -31,16 +32,26 @@ std::vector<OperatingPoint> half_cell_points(const ScheduleOptions& o, double sp
   return points;
 }
 
-std::function<double(const DesignPoint&)> gain_stage_penalty(const AircraftModel& model,
-                                                             const ScheduleOptions& o,
-                                                             const DesignOptions& gains_options,
-                                                             const OperatingPoint& point,
-                                                             int* evaluations) {
-  // The half-cell points with the options judging each (its region's category); the options
-  // carry no penalty of their own.
+DesignPoint midpoint_design(const DesignPoint& a, const DesignPoint& b) {
+  DesignPoint m = a;
+  m.lambda = 0.5 * (a.lambda + b.lambda);
+  m.rho = 0.5 * (a.rho + b.rho);
+  for (const GainInfo& g : kGainTable) {
+    m.gains.*(g.gain) = 0.5 * (a.gains.*(g.gain) + b.gains.*(g.gain));
+  }
+  return m;
+}
+
+std::function<double(const DesignPoint&)> gain_stage_penalty(
+    const AircraftModel& model, const ScheduleOptions& o, const DesignOptions& gains_options,
+    const OperatingPoint& point, const std::vector<const SchedulePoint*>& designed,
+    int* evaluations) {
+  // The half-cell points with the options judging each (its region's category; no penalty of
+  // their own) and the designed neighbour across that edge, if any.
   struct Neighbour {
     OperatingPoint point;
     DesignOptions options;
+    std::optional<DesignPoint> across;
   };
   std::vector<Neighbour> neighbours;
   if (o.gain_neighbourhood_weight > 0.0) {
@@ -50,7 +61,14 @@ std::function<double(const DesignPoint&)> gain_stage_penalty(const AircraftModel
       d.extra_penalty = nullptr;
       d.requirements.category =
           envelope_category(o.envelope, o.design.requirements.category, p.speed_m_s);
-      neighbours.push_back({p, std::move(d)});
+      std::optional<DesignPoint> across;
+      for (const SchedulePoint* n : designed) {
+        if (std::abs(0.5 * (n->speed_m_s + point.speed_m_s) - p.speed_m_s) < 1e-6 &&
+            std::abs(0.5 * (n->altitude_m + point.altitude_m) - p.altitude_m) < 1e-6) {
+          across = n->design;
+        }
+      }
+      neighbours.push_back({p, std::move(d), across});
     }
   }
   std::vector<std::pair<GainInfo, double>> effort;  // feedback gain, its |bound| scale
@@ -70,7 +88,8 @@ std::function<double(const DesignPoint&)> gain_stage_penalty(const AircraftModel
           evaluations](const DesignPoint& candidate) {
     double penalty = 0.0;
     for (const Neighbour& n : neighbours) {
-      const CandidateEvaluation e = evaluate_candidate(model, n.options, n.point, candidate);
+      const DesignPoint flown = n.across ? midpoint_design(candidate, *n.across) : candidate;
+      const CandidateEvaluation e = evaluate_candidate(model, n.options, n.point, flown);
       if (evaluations) ++*evaluations;
       if (e.trimmed) penalty += w_n * std::max(0.0, floor - e.margin);
     }

@@ -181,7 +181,9 @@ bool better(const DesignResult& a, const DesignResult& b) {
 // worse by the stage's own penalised objective.
 DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions& o,
                                const OperatingPoint& base, DesignResult shape,
-                               const DesignPoint& anchor, double anchor_weight, int& evaluations) {
+                               const DesignPoint& anchor, double anchor_weight,
+                               const std::vector<const SchedulePoint*>& designed,
+                               int& evaluations) {
   OperatingPoint point = base;
   point.lambda = shape.design.lambda;
   point.rho = shape.design.rho;
@@ -196,7 +198,7 @@ DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions
     g.anchor = anchor;
     g.anchor_weight = anchor_weight;
   }
-  g.extra_penalty = gain_stage_penalty(model, o, g, point, &evaluations);
+  g.extra_penalty = gain_stage_penalty(model, o, g, point, designed, &evaluations);
   DesignResult gains = design_controller(model, point, g);
   evaluations += gains.optimizer.evaluations;
   const double floor = o.design.required_margin + o.envelope.margin_reserve;
@@ -208,6 +210,14 @@ DesignResult most_margin_gains(const AircraftModel& model, const ScheduleOptions
   gains.objective = shape.objective;
   gains.evaluation.objective = shape.evaluation.objective;
   return gains;
+}
+
+// Whether the gains stage can finish a shape design: a feasible one, or one that trims and
+// misses only the margin floor (the local search can end a round-off below it at a corner of
+// the envelope), which the gains stage may lift; it keeps the shape when it cannot.
+bool gains_can_finish(const DesignResult& shape) {
+  return shape.feasible ||
+         (shape.open_loop.ok() && shape.failed_requirement == "required_margin");
 }
 
 // A second continuation start for min_drag / min_power, tried when the first ends without a
@@ -291,9 +301,9 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
     s.start = "global";
     DesignResult result = design_controller(model, point, d);
     s.evaluations = result.optimizer.evaluations;
-    if (performance_objective(o.design.objective) && result.feasible) {
+    if (performance_objective(o.design.objective) && gains_can_finish(result)) {
       const DesignPoint own = result.design;  // no neighbours: nothing to anchor to
-      result = most_margin_gains(model, o, point, std::move(result), own, 0.0, s.evaluations);
+      result = most_margin_gains(model, o, point, std::move(result), own, 0.0, {}, s.evaluations);
     }
     fill_point(s, result);
     s.pinned_gains = pinned_gains(s.design, o);
@@ -329,9 +339,10 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
     if (better(global, result)) result = std::move(global);
     s.start = "continuation+global";
   }
-  if (performance && result.feasible) {
+  if (performance && gains_can_finish(result)) {
     result =
-        most_margin_gains(model, o, point, std::move(result), anchor, anchor_weight, s.evaluations);
+        most_margin_gains(model, o, point, std::move(result), anchor, anchor_weight, usable,
+                          s.evaluations);
   }
   fill_point(s, result);
   s.pinned_gains = pinned_gains(s.design, o);

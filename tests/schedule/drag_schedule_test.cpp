@@ -185,6 +185,30 @@ TEST(DragSchedule, TieBreakKeepsTheDragOfEveryGridDesign) {
   }
 }
 
+// Issue 19: grid designs moved to other local optima under round-off-sized changes (a 4e-16
+// change in the surface coefficients moved the first design's margin from 0.44 to 0.48), and
+// the schedule between them then failed verification or pinned Ki. With the tie-break the
+// schedule of the aircraft with its mass changed by 1e-12 and 1e-10 (relative) still has 45
+// Level-1 grid points, no gain on a box bound and every verification point at the required
+// margin (before: 19 and 22 of 153 points failed with this Ki box; with [0, 20] they
+// verified but Ki sat on the bound at 3 points). Not a guarantee for every change: the margin jumps where the closed-loop
+// mode naming switches pole pairs (docs/schedule.md "The gains stage").
+TEST(DragSchedule, VerifiesUnderRoundOffSizedChangesOfTheAircraft) {
+  const DragSchedule& s = drag_schedule();
+  for (const double scale : {1.0 + 1e-12, 1.0 - 1e-10}) {
+    Problem problem = s.problem;
+    problem.aircraft.mass_kg *= scale;
+    const AircraftModel model = AircraftModel::from_problem(problem);
+    ScheduleOptions o = schedule_options_from_problem(problem);
+    o.transition.enabled = false;
+    const ScheduleResult r = synthesize_schedule(model, o);
+    EXPECT_EQ(r.feasible_points(), 45) << "mass x " << scale;
+    EXPECT_TRUE(r.verification.passed()) << "mass x " << scale << ": " << r.summary();
+    EXPECT_GE(r.verification.min_margin, o.design.required_margin) << "mass x " << scale;
+    EXPECT_TRUE(pinned_bounds(r).empty()) << "mass x " << scale;
+  }
+}
+
 // Along the middle altitude, every grid design is within 0.5 % of an independent single-point
 // min_drag design from scratch (global search, the problem's budget, the grid's margin reserve:
 // grid_design_setup), where that design finds a feasible point.

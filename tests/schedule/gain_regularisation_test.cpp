@@ -57,7 +57,7 @@ TEST(GainRegularisation, EffortTermIsTheWeightedSquaredGainsOverTheirBoxes) {
   candidate.gains.Kd = 0.5;
   candidate.gains.b = 0.4;  // a reference-path term: no effort
   int evaluations = 0;
-  const auto penalty = gain_stage_penalty(model, o, o.design, point, &evaluations);
+  const auto penalty = gain_stage_penalty(model, o, o.design, point, {}, &evaluations);
   const double by_hand = 0.03 * (std::pow(2.5 / 5.0, 2) + std::pow(15.0 / 30.0, 2) +
                                  std::pow(0.5 / 2.0, 2));
   EXPECT_NEAR(penalty(candidate), by_hand, 1e-15);
@@ -77,7 +77,7 @@ TEST(GainRegularisation, NeighbourhoodTermIsTheMarginShortfallHalfACellAway) {
   DesignPoint weak;  // the one-degree-of-freedom PID's default gains: far below the floor
   weak.gains = o.design.controller.gains;
   int evaluations = 0;
-  const auto penalty = gain_stage_penalty(model, o, o.design, point, &evaluations);
+  const auto penalty = gain_stage_penalty(model, o, o.design, point, {}, &evaluations);
   const double floor = o.design.required_margin + o.envelope.margin_reserve;
   double expected = 0.0;
   for (const OperatingPoint& p : half_cell_points(o, 60.0, 2000.0, 0.0, 0.0)) {
@@ -88,6 +88,62 @@ TEST(GainRegularisation, NeighbourhoodTermIsTheMarginShortfallHalfACellAway) {
   EXPECT_GT(expected, 0.0);
   EXPECT_NEAR(penalty(weak), expected, 1e-12);
   EXPECT_EQ(evaluations, 4);
+}
+
+// The bilinear schedule at an edge midpoint flies the mean of the two grid designs.
+TEST(GainRegularisation, MidpointDesignIsTheMeanOfEveryField) {
+  DesignPoint a, b;
+  a.lambda = 0.2;
+  b.lambda = 0.6;
+  a.rho = 0.0;
+  b.rho = 0.1;
+  a.gains.Kp = 1.0;
+  b.gains.Kp = 2.0;
+  a.gains.Ki = 10.0;
+  b.gains.Ki = 20.0;
+  a.gains.Tf_s = 0.5;
+  b.gains.Tf_s = 1.5;
+  const DesignPoint m = midpoint_design(a, b);
+  EXPECT_DOUBLE_EQ(m.lambda, 0.4);
+  EXPECT_DOUBLE_EQ(m.rho, 0.05);
+  EXPECT_DOUBLE_EQ(m.gains.Kp, 1.5);
+  EXPECT_DOUBLE_EQ(m.gains.Ki, 15.0);
+  EXPECT_DOUBLE_EQ(m.gains.Tf_s, 1.0);
+  EXPECT_DOUBLE_EQ(m.gains.Kd, a.gains.Kd);  // equal in both: unchanged
+}
+
+// Toward an already designed neighbour the term judges the mean design at the edge midpoint:
+// with the neighbour 55 m/s, 2000 m designed, the -V half-cell point (57.5 m/s) flies the mean
+// of the candidate and that design, the other three the candidate.
+TEST(GainRegularisation, TowardADesignedNeighbourTheMidpointFliesTheMeanDesign) {
+  const Problem problem = load_problem(kShippedMinDrag);
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  ScheduleOptions o = schedule_options_from_problem(problem);
+  o.gain_effort_weight = 0.0;
+  o.gain_neighbourhood_weight = 1.0;
+  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  DesignPoint weak;
+  weak.gains = o.design.controller.gains;
+  SchedulePoint neighbour;
+  neighbour.speed_m_s = 55.0;
+  neighbour.altitude_m = 2000.0;
+  neighbour.design = weak;
+  neighbour.design.gains.Kp = 2.6;
+  neighbour.design.gains.Ki = 17.6;
+  neighbour.design.gains.Kd = 0.63;
+  const auto penalty = gain_stage_penalty(model, o, o.design, point, {&neighbour}, nullptr);
+  const double floor = o.design.required_margin + o.envelope.margin_reserve;
+  double expected = 0.0;
+  for (const OperatingPoint& p : half_cell_points(o, 60.0, 2000.0, 0.0, 0.0)) {
+    const DesignPoint flown = p.speed_m_s < 60.0 ? midpoint_design(weak, neighbour.design) : weak;
+    const CandidateEvaluation e = evaluate_candidate(model, o.design, p, flown);
+    ASSERT_TRUE(e.trimmed);
+    expected += std::max(0.0, floor - e.margin);
+  }
+  EXPECT_NEAR(penalty(weak), expected, 1e-12);
+  // ... which differs from judging the candidate alone there.
+  const auto alone = gain_stage_penalty(model, o, o.design, point, {}, nullptr);
+  EXPECT_GT(std::abs(alone(weak) - expected), 1e-6);
 }
 
 }  // namespace

@@ -70,8 +70,8 @@ struct ScheduleOptions {
   /// cell away (0: off), >= 0, and the weight on the gain effort sum (K / K_upper)^2 (0:
   /// off), >= 0. The defaults keep problems/morphing_min_drag.yaml off its Ki box and
   /// verifying (docs/schedule.md "The gains stage").
-  double gain_neighbourhood_weight = 1.0;
-  double gain_effort_weight = 0.03;
+  double gain_neighbourhood_weight = 0.5;
+  double gain_effort_weight = 0.2;
   int continuation_evaluations = 250;  ///< >= 1
   int threads = 1;                     ///< worker threads (>= 1); the result does not depend on it
   int fit_degree = 2;  ///< total degree of the fitted polynomials in normalised (V, h), [0, 6]
