@@ -52,7 +52,7 @@ controller:
   actuator_time_constant_s: 0.05
   bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
     Kp: [0.0, 5.0]
-    Ki: [0.0, 30.0]       # grid Ki 12-19: none at the box (problems/README.md "The Ki box")
+    Ki: [0.0, 30.0]       # grid Ki 7.7-20.4, none at a bound (problems/README.md: the Ki box)
     # Kd: the default box [0, 2] (problems/README.md "The Kd box")
     b: [0.0, 1.0]
     Tf_s: [0.0, 2.0]

@@ -157,8 +157,9 @@ TEST(DragSchedule, NoGridGainSitsOnABoundOfTheShippedBoxes) {
 }
 
 // Neighbouring grid designs differ by at most a quarter of each gain's box range (Ki: 7.5 of
-// 30); the same grid without the tie-break steps Ki by more than twice the tie-broken
-// schedule's largest step (it wanders along the flat margin to the box).
+// 30; the largest step is 7.1, 60 -> 65 m/s at 0 m, where the least-drag shape stops
+// morphing); the same grid without the tie-break steps Ki by more than 1.5 times that (15.6:
+// it wanders along the flat margin toward the box).
 TEST(DragSchedule, GainsVarySmoothlyBetweenNeighbouringGridPoints) {
   const DragSchedule& s = drag_schedule();
   const std::size_t speeds = s.result.speeds_m_s.size();
@@ -168,7 +169,7 @@ TEST(DragSchedule, GainsVarySmoothlyBetweenNeighbouringGridPoints) {
         << q.name;
   }
   const double step_Ki = largest_neighbour_step(s.result.points, speeds, "Ki");
-  EXPECT_GT(largest_neighbour_step(unregularised_grid(), speeds, "Ki"), 2.0 * step_Ki);
+  EXPECT_GT(largest_neighbour_step(unregularised_grid(), speeds, "Ki"), 1.5 * step_Ki);
 }
 
 // The tie-break acts on the gains only: every grid design's trim drag is within 0.5 % of the

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+
+#include "morphfq/core/error.hpp"
 
 #include "morphfq/io/problem.hpp"
 
@@ -88,6 +91,30 @@ TEST(GainRegularisation, NeighbourhoodTermIsTheMarginShortfallHalfACellAway) {
   EXPECT_GT(expected, 0.0);
   EXPECT_NEAR(penalty(weak), expected, 1e-12);
   EXPECT_EQ(evaluations, 4);
+}
+
+TEST(GainRegularisation, ValidateNamesANegativeOrNonFiniteWeight) {
+  ScheduleOptions o;
+  o.gain_effort_weight = -0.1;
+  try {
+    validate(o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schedule.gain_effort_weight"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("got -0.1"), std::string::npos) << e.what();
+  }
+  o.gain_effort_weight = 0.0;  // 0 switches the term off: valid
+  o.gain_neighbourhood_weight = std::numeric_limits<double>::infinity();
+  try {
+    validate(o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schedule.gain_neighbourhood_weight"), std::string::npos)
+        << e.what();
+  }
+  o.gain_neighbourhood_weight = 0.0;
+  EXPECT_NO_THROW(validate(o));
 }
 
 // The bilinear schedule at an edge midpoint flies the mean of the two grid designs.
