@@ -132,11 +132,19 @@ Eigen::MatrixXd UncertaintyModel::fit_covariance(int surface) const {
 
 void UncertaintyModel::apply(const double* x, AircraftModel& out) const {
   for (const FitBlock& b : fit_blocks_) {
+    // c = values + L z, column by column (at most 9 x 9: a plain loop, not Eigen's general
+    // matrix-vector kernel, whose set-up costs more than the product at this size).
     const Eigen::Index p = b.values.size();
-    const Eigen::Map<const Eigen::VectorXd> z(x + b.offset, p);
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTerms, 1> c = b.values;
-    c.noalias() += b.factor * z;
-    out.aero.set_surface_coefficients(b.surface, c);
+    const double* z = x + b.offset;
+    // (A Map, which the Ref parameter binds without the temporary copy a fixed-capacity
+    // vector would need.)
+    double c[kMaxTerms];
+    for (Eigen::Index i = 0; i < p; ++i) c[i] = b.values[i];
+    for (Eigen::Index j = 0; j < p; ++j) {
+      const double* column = b.factor.data() + j * p;
+      for (Eigen::Index i = 0; i < p; ++i) c[i] += column[i] * z[j];
+    }
+    out.aero.set_surface_coefficients(b.surface, Eigen::Map<const Eigen::VectorXd>(c, p));
   }
   for (const Scalar& s : scalars_) {
     double factor = 1.0 + s.scale * x[s.offset];
