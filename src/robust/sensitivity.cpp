@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "morphfq/core/error.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
@@ -122,6 +123,54 @@ bool tangent_differences(const UncertaintyModel& uncertainty, const DesignOption
   return true;
 }
 
+// Richardson's extrapolation of central differences at h and h/2, whose error is
+// c h^2 + O(h^4): (4 D(h/2) - D(h)) / 3 cancels the h^2 term, entry by entry.
+void extrapolate(SensitivityResult& coarse, const SensitivityResult& fine) {
+  for (std::size_t i = 0; i < coarse.parameters.size(); ++i) {
+    ParameterSensitivity& c = coarse.parameters[i];
+    const ParameterSensitivity& f = fine.parameters[i];
+    for (std::size_t k = 0; k < c.per_sigma.size(); ++k) {
+      c.per_sigma[k] = (4.0 * f.per_sigma[k] - c.per_sigma[k]) / 3.0;
+    }
+    c.design_margin_per_sigma = (4.0 * f.design_margin_per_sigma - c.design_margin_per_sigma) / 3.0;
+  }
+  coarse.evaluations += fine.evaluations;
+}
+
+// The design margin's rate from the requirements' rates g_k (per sigma), when the nominal
+// design margin m is the least required margin m_k (true unless the equivalent-system
+// margin, which is not a listed requirement, limits it). m = min_k m_k has a kink wherever
+// two margins are equal, as they are at a max-margin design's optimum, so its own central
+// difference mixes the one-sided slopes with the margins' curvature (an O(h) error). With
+// each m_k to first order, m(+-s) = min_k (m_k +- s g_k) at the step s = h sigma_per_unit (in
+// sigma) and the rate is (m(+s) - m(-s)) / (2 s): g_k of the limiting requirement, and at a
+// tie the mean of the least and the largest tied g_k, which is what the plain central
+// difference tends to as h -> 0. False when the shortcut does not apply.
+bool design_margin_from_requirements(const CandidateEvaluation& nominal, double step,
+                                     const UncertaintyModel& uncertainty,
+                                     const std::array<bool, kRequirementCount>& required,
+                                     SensitivityResult& r) {
+  if (!nominal.trimmed) return false;
+  const auto margins = requirement_margins(nominal);
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < margins.size(); ++k) {
+    if (required[k]) least = std::min(least, margins[k]);
+  }
+  if (least != nominal.margin) return false;
+  for (ParameterSensitivity& p : r.parameters) {
+    const double s =
+        step * uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].sigma_per_unit;
+    double plus = std::numeric_limits<double>::infinity(), minus = plus;
+    for (std::size_t k = 0; k < margins.size(); ++k) {
+      if (!required[k]) continue;
+      plus = std::min(plus, margins[k] + s * p.per_sigma[k]);
+      minus = std::min(minus, margins[k] - s * p.per_sigma[k]);
+    }
+    p.design_margin_per_sigma = (plus - minus) / (2.0 * s);
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string_view sensitivity_method_text(SensitivityMethod method) {
@@ -138,12 +187,27 @@ SensitivityResult margin_sensitivity(const UncertaintyModel& uncertainty,
   if (!(sens.step > 0.0 && sens.step <= 1.0)) {
     throw InputError("sensitivity step: must lie in (0, 1]; got " + std::to_string(sens.step));
   }
-  SensitivityResult r;
-  r.method = sens.method;
-  if (sens.method == SensitivityMethod::finite_difference ||
-      !tangent_differences(uncertainty, options, point, design, sens.step, r)) {
-    r.method = SensitivityMethod::finite_difference;
-    full_differences(uncertainty, options, point, design, sens.step, r);
+  // The differences at one step, by the requested method (the re-trimmed ones also when the
+  // nominal does not trim).
+  const auto differences = [&](double step, SensitivityMethod method) {
+    SensitivityResult r;
+    r.method = method;
+    if (method == SensitivityMethod::finite_difference ||
+        !tangent_differences(uncertainty, options, point, design, step, r)) {
+      r = SensitivityResult{};
+      r.method = SensitivityMethod::finite_difference;
+      full_differences(uncertainty, options, point, design, step, r);
+    }
+    return r;
+  };
+  SensitivityResult r = differences(sens.step, sens.method);
+  if (sens.richardson) extrapolate(r, differences(0.5 * sens.step, r.method));
+  if (sens.design_margin_from_requirements) {
+    const CandidateEvaluation nominal =
+        evaluate_candidate(uncertainty.nominal(), options, point, design);
+    ++r.evaluations;
+    design_margin_from_requirements(nominal, sens.step, uncertainty,
+                                    required_requirements(options), r);
   }
   std::stable_sort(r.parameters.begin(), r.parameters.end(),
                    [](const ParameterSensitivity& a, const ParameterSensitivity& b) {

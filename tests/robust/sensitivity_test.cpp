@@ -143,25 +143,72 @@ TEST(Sensitivity, RankingOfTheDefaultDesignIsUnchangedByTheTangentMethod) {
                                             design_controller(f.model, f.point, f.options).design};
   SensitivityOptions retrimmed, limit;
   retrimmed.method = limit.method = SensitivityMethod::finite_difference;
-  limit.step = 1e-4;  // the derivative itself, to about 1e-4 relative
+  // The derivative itself, to about 1e-4 relative: plain central differences of the design
+  // margin at a small step (no extrapolation, no first-order model of the minimum).
+  limit.step = 1e-4;
+  limit.richardson = limit.design_margin_from_requirements = false;
   for (const DesignPoint& design : designs) {
     const SensitivityResult a = margin_sensitivity(f.uncertainty, f.options, f.point, design, {});
     const SensitivityResult b =
         margin_sensitivity(f.uncertainty, f.options, f.point, design, retrimmed);
     const SensitivityResult c = margin_sensitivity(f.uncertainty, f.options, f.point, design, limit);
     // The re-trimmed differences judge twice per coordinate; the tangent method twice per
-    // moving entry of A, B and n_alpha (rows V, alpha, q of A and B: at most 12 + 6 + 1).
-    EXPECT_EQ(b.evaluations, 2 * f.uncertainty.dimension());
-    EXPECT_LE(a.evaluations, 2 * 19);
+    // moving entry of A, B and n_alpha (rows V, alpha, q of A and B: at most 12 + 6 + 1);
+    // both at two steps (Richardson), plus the nominal.
+    EXPECT_EQ(b.evaluations, 2 * 2 * f.uncertainty.dimension() + 1);
+    EXPECT_LE(a.evaluations, 2 * 2 * 19 + 1);
+    EXPECT_EQ(c.evaluations, 2 * f.uncertainty.dimension());
     ASSERT_EQ(a.parameters.size(), b.parameters.size());
     for (std::size_t i = 0; i < 5 && i < a.parameters.size(); ++i) {
       EXPECT_EQ(a.parameters[i].parameter, b.parameters[i].parameter) << "rank " << i;
-      // Both methods difference with h = 0.05 sigma: O(h^2) from the derivative (measured on
-      // the designed default design: inertia_yy 1.5 % for the tangent, 0.7 % re-trimmed).
+      // The default h = 0.05 sigma, extrapolated, and the design margin from the
+      // requirements' rates (before: inertia_yy 1.5 % low by the tangent, 0.7 % re-trimmed).
       EXPECT_EQ(a.parameters[i].parameter, c.parameters[i].parameter) << "rank " << i;
       EXPECT_NEAR(a.parameters[i].design_margin_per_sigma, c.parameters[i].design_margin_per_sigma,
-                  0.03 * std::abs(c.parameters[i].design_margin_per_sigma));
+                  2e-4 * std::abs(c.parameters[i].design_margin_per_sigma));
+      EXPECT_NEAR(b.parameters[i].design_margin_per_sigma, c.parameters[i].design_margin_per_sigma,
+                  2e-4 * std::abs(c.parameters[i].design_margin_per_sigma));
     }
+  }
+}
+
+// The default sensitivity (tangent, h = 0.05, extrapolated) of the designed default design
+// against derivatives taken here from full evaluations of the re-trimmed aircraft: every
+// required margin and the design margin by central differences at h = 1e-4 sigma. The
+// requirements' truncation is O(h^2), ~1e-8 relative; the design margin's kink (a tie of the
+// cap and phase margins at this max-margin design) leaves an O(h) error, 0.3 h relative
+// (measured), and the judging's round-off (~2e-11 in a margin) adds ~1e-5 relative.
+TEST(Sensitivity, DefaultStepMatchesSmallStepDifferencesOfFullRetrims) {
+  TangentFixture f;
+  const DesignPoint design = design_controller(f.model, f.point, f.options).design;
+  const auto required = required_requirements(f.options);
+  const SensitivityResult r = margin_sensitivity(f.uncertainty, f.options, f.point, design, {});
+  ASSERT_EQ(r.method, SensitivityMethod::tangent);
+  ASSERT_GE(r.parameters.size(), 5u);
+  AircraftModel model = f.uncertainty.nominal();
+  std::vector<double> x(static_cast<std::size_t>(f.uncertainty.dimension()), 0.0);
+  const auto at = [&](int i, double value) {
+    x[static_cast<std::size_t>(i)] = value;
+    f.uncertainty.apply(x.data(), model);
+    x[static_cast<std::size_t>(i)] = 0.0;
+    return evaluate_candidate(model, f.options, f.point, design);
+  };
+  for (std::size_t rank = 0; rank < 5; ++rank) {
+    const ParameterSensitivity& p = r.parameters[rank];
+    const double sigma =
+        f.uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].sigma_per_unit;
+    SCOPED_TRACE(f.uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].name);
+    const double h = 1e-4;
+    const CandidateEvaluation up = at(p.parameter, h), down = at(p.parameter, -h);
+    const auto plus = requirement_margins(up), minus = requirement_margins(down);
+    for (std::size_t k = 0; k < plus.size(); ++k) {
+      if (!required[k]) continue;
+      const double reference = (plus[k] - minus[k]) / (2.0 * h * sigma);
+      EXPECT_NEAR(p.per_sigma[k], reference, 1e-4 * std::abs(reference) + 1e-9)
+          << kRequirementNames[k];
+    }
+    const double design_reference = (up.margin - down.margin) / (2.0 * h * sigma);
+    EXPECT_NEAR(p.design_margin_per_sigma, design_reference, 1e-4 * std::abs(design_reference));
   }
 }
 

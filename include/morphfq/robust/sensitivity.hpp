@@ -28,6 +28,15 @@ struct SensitivityOptions {
   /// moves by step times its largest tangent over the parameters).
   double step = 0.05;
   SensitivityMethod method = SensitivityMethod::tangent;
+  /// Richardson's extrapolation: the differences also at step / 2, combined as
+  /// (4 D(h/2) - D(h)) / 3 (error O(h^4) instead of O(h^2); twice the judgings).
+  bool richardson = true;
+  /// The design margin's rate from the requirements' rates and the nominal margins (the
+  /// first-order model of their minimum, see sensitivity.cpp), not from differences of the
+  /// design margin itself, whose kink at a tie of two margins (a max-margin design) gives
+  /// those an O(h) error. Falls back to the differences when a margin that is not a listed
+  /// requirement (the equivalent-system fit) limits the design. One extra evaluation.
+  bool design_margin_from_requirements = true;
 };
 
 struct ParameterSensitivity {
