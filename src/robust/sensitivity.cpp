@@ -84,12 +84,10 @@ OpenLoopResult moved(const OpenLoopResult& open, int k, double s) {
 // judging's gradient dm/dM_k by a central difference of step s_k = h max_i |dM_k/dx_i| (the
 // size the +-h perturbation of the most influential parameter gives that coordinate):
 // 2 judgings per coordinate that moves at all (at most 50), whatever the parameter count.
-// False when the nominal does not trim (no tangent).
-bool tangent_differences(const UncertaintyModel& uncertainty, const DesignOptions& options,
-                         const OperatingPoint& point, const DesignPoint& design, double step,
+// Precondition: plant.open.trim.ok().
+void tangent_differences(const UncertaintyModel& uncertainty, const DesignOptions& options,
+                         const PlantSensitivity& plant, const DesignPoint& design, double step,
                          SensitivityResult& r) {
-  const PlantSensitivity plant = plant_sensitivity(uncertainty, point, design.lambda, design.rho);
-  if (!plant.open.trim.ok()) return false;
   const auto required = required_requirements(options);
   const int n = uncertainty.dimension();
   for (int i = 0; i < n; ++i) {
@@ -120,7 +118,6 @@ bool tangent_differences(const UncertaintyModel& uncertainty, const DesignOption
       p.design_margin_per_sigma += (plus.margin - minus.margin) * w;
     }
   }
-  return true;
 }
 
 // Richardson's extrapolation of central differences at h and h/2, whose error is
@@ -187,24 +184,30 @@ SensitivityResult margin_sensitivity(const UncertaintyModel& uncertainty,
   if (!(sens.step > 0.0 && sens.step <= 1.0)) {
     throw InputError("sensitivity step: must lie in (0, 1]; got " + std::to_string(sens.step));
   }
-  // The differences at one step, by the requested method (the re-trimmed ones also when the
-  // nominal does not trim).
-  const auto differences = [&](double step, SensitivityMethod method) {
+  // The tangent needs a trimmed nominal; otherwise (and on request) the re-trimmed
+  // differences. Either at step h and, for Richardson, h / 2, from one tangent.
+  const PlantSensitivity plant =
+      sens.method == SensitivityMethod::tangent
+          ? plant_sensitivity(uncertainty, point, design.lambda, design.rho)
+          : PlantSensitivity{};
+  const bool tangent = sens.method == SensitivityMethod::tangent && plant.open.trim.ok();
+  const auto differences = [&](double step) {
     SensitivityResult r;
-    r.method = method;
-    if (method == SensitivityMethod::finite_difference ||
-        !tangent_differences(uncertainty, options, point, design, step, r)) {
-      r = SensitivityResult{};
-      r.method = SensitivityMethod::finite_difference;
+    r.method = tangent ? SensitivityMethod::tangent : SensitivityMethod::finite_difference;
+    if (tangent) {
+      tangent_differences(uncertainty, options, plant, design, step, r);
+    } else {
       full_differences(uncertainty, options, point, design, step, r);
     }
     return r;
   };
-  SensitivityResult r = differences(sens.step, sens.method);
-  if (sens.richardson) extrapolate(r, differences(0.5 * sens.step, r.method));
+  SensitivityResult r = differences(sens.step);
+  if (sens.richardson) extrapolate(r, differences(0.5 * sens.step));
   if (sens.design_margin_from_requirements) {
+    // The nominal's margins (judging its linear model equals the full evaluation).
     const CandidateEvaluation nominal =
-        evaluate_candidate(uncertainty.nominal(), options, point, design);
+        tangent ? evaluate_linear_candidate(plant.open, options, design)
+                : evaluate_candidate(uncertainty.nominal(), options, point, design);
     ++r.evaluations;
     design_margin_from_requirements(nominal, sens.step, uncertainty,
                                     required_requirements(options), r);
