@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -90,6 +91,41 @@ TEST(UncertaintyModel, SampledCoefficientsReproduceTheFitCovarianceWithinSamplin
         EXPECT_NEAR(covariance(a, b), target(a, b), 4.0 * se) << kCoefficientNames[c] << a << b;
       }
     }
+  }
+}
+
+// apply() moves the fitted coefficients by c(z) = c_fit + L z with L L^T = k^2 cov: the columns
+// c(e_j) - c(0) reproduce the least-squares covariance computed here (QR), exactly, and a
+// general z moves them by the sum of its coordinates times those columns.
+TEST(UncertaintyModel, ApplyMovesTheCoefficientsByAFactorOfTheScaledCovariance) {
+  Problem problem = default_problem();
+  problem.uncertainty.fit_scale = 2.0;
+  const AircraftModel nominal = AircraftModel::from_problem(problem);
+  const UncertaintyModel u(nominal, problem.uncertainty);
+  std::vector<double> x(static_cast<std::size_t>(u.dimension()), 0.0);
+  AircraftModel model = nominal;
+  for (const int c : {kCL0, kCD0, kCm0}) {
+    const int offset = u.fit_offset(c);
+    ASSERT_EQ(u.fit_terms(c), 6);
+    u.apply(x.data(), model);
+    const Eigen::VectorXd at_zero = surface_coefficients(model, c);
+    Eigen::MatrixXd columns(6, 6);
+    for (int j = 0; j < 6; ++j) {
+      x[static_cast<std::size_t>(offset + j)] = 1.0;
+      u.apply(x.data(), model);
+      x[static_cast<std::size_t>(offset + j)] = 0.0;
+      columns.col(j) = surface_coefficients(model, c) - at_zero;
+    }
+    const Eigen::MatrixXd expected = 4.0 * least_squares_covariance(problem.aerodynamics.table, c);
+    EXPECT_LT((columns * columns.transpose() - expected).norm(), 1e-8 * expected.norm())
+        << kCoefficientNames[c];
+    const double z[6] = {0.3, -1.2, 2.0, 0.7, -0.4, 1.1};
+    for (int j = 0; j < 6; ++j) x[static_cast<std::size_t>(offset + j)] = z[j];
+    u.apply(x.data(), model);
+    for (int j = 0; j < 6; ++j) x[static_cast<std::size_t>(offset + j)] = 0.0;
+    const Eigen::VectorXd moved = surface_coefficients(model, c) - at_zero;
+    const Eigen::VectorXd expected_move = columns * Eigen::Map<const Eigen::VectorXd>(z, 6);
+    EXPECT_LT((moved - expected_move).norm(), 1e-10 * expected_move.norm()) << kCoefficientNames[c];
   }
 }
 
