@@ -7,7 +7,10 @@
 // closed-loop judging (mode identification, loop margins, step figures, clamps) is not
 // differentiable code: its gradient in the linear model's moving entries (A, B, n_alpha; the
 // nz row of C, D follows A, B) is a central difference, 2 judgings per entry (at most 50, no
-// re-trim), chained with the exact tangents: dm/dx_i = sum_k dm/dM_k dM_k/dx_i.
+// re-trim), chained with the exact tangents: dm/dx_i = sum_k dm/dM_k dM_k/dx_i. By default
+// the differences are taken at h and h/2 and Richardson-extrapolated, and the design margin's
+// rate comes from the requirements' rates (the design margin, their minimum, has a kink where
+// two of them tie, as at a max-margin optimum).
 // finite_difference: the former method, each case a full trim, linearisation and judging of
 // the aircraft at x = +-h e_i, 2 per coordinate (also the fallback when the nominal does not
 // trim).
