@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "morphfq/core/error.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
@@ -83,12 +84,10 @@ OpenLoopResult moved(const OpenLoopResult& open, int k, double s) {
 // judging's gradient dm/dM_k by a central difference of step s_k = h max_i |dM_k/dx_i| (the
 // size the +-h perturbation of the most influential parameter gives that coordinate):
 // 2 judgings per coordinate that moves at all (at most 50), whatever the parameter count.
-// False when the nominal does not trim (no tangent).
-bool tangent_differences(const UncertaintyModel& uncertainty, const DesignOptions& options,
-                         const OperatingPoint& point, const DesignPoint& design, double step,
+// Precondition: plant.open.trim.ok().
+void tangent_differences(const UncertaintyModel& uncertainty, const DesignOptions& options,
+                         const PlantSensitivity& plant, const DesignPoint& design, double step,
                          SensitivityResult& r) {
-  const PlantSensitivity plant = plant_sensitivity(uncertainty, point, design.lambda, design.rho);
-  if (!plant.open.trim.ok()) return false;
   const auto required = required_requirements(options);
   const int n = uncertainty.dimension();
   for (int i = 0; i < n; ++i) {
@@ -119,6 +118,53 @@ bool tangent_differences(const UncertaintyModel& uncertainty, const DesignOption
       p.design_margin_per_sigma += (plus.margin - minus.margin) * w;
     }
   }
+}
+
+// Richardson's extrapolation of central differences at h and h/2, whose error is
+// c h^2 + O(h^4): (4 D(h/2) - D(h)) / 3 cancels the h^2 term, entry by entry.
+void extrapolate(SensitivityResult& coarse, const SensitivityResult& fine) {
+  for (std::size_t i = 0; i < coarse.parameters.size(); ++i) {
+    ParameterSensitivity& c = coarse.parameters[i];
+    const ParameterSensitivity& f = fine.parameters[i];
+    for (std::size_t k = 0; k < c.per_sigma.size(); ++k) {
+      c.per_sigma[k] = (4.0 * f.per_sigma[k] - c.per_sigma[k]) / 3.0;
+    }
+    c.design_margin_per_sigma = (4.0 * f.design_margin_per_sigma - c.design_margin_per_sigma) / 3.0;
+  }
+  coarse.evaluations += fine.evaluations;
+}
+
+// The design margin's rate from the requirements' rates g_k (per sigma), when the nominal
+// design margin m is the least required margin m_k (true unless the equivalent-system
+// margin, which is not a listed requirement, limits it). m = min_k m_k has a kink wherever
+// two margins are equal, as they are at a max-margin design's optimum, so its own central
+// difference mixes the one-sided slopes with the margins' curvature (an O(h) error). With
+// each m_k to first order, m(+-s) = min_k (m_k +- s g_k) at the step s = h sigma_per_unit (in
+// sigma) and the rate is (m(+s) - m(-s)) / (2 s): g_k of the limiting requirement, and at a
+// tie the mean of the least and the largest tied g_k, which is what the plain central
+// difference tends to as h -> 0. False when the shortcut does not apply.
+bool design_margin_from_requirements(const CandidateEvaluation& nominal, double step,
+                                     const UncertaintyModel& uncertainty,
+                                     const std::array<bool, kRequirementCount>& required,
+                                     SensitivityResult& r) {
+  if (!nominal.trimmed) return false;
+  const auto margins = requirement_margins(nominal);
+  double least = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < margins.size(); ++k) {
+    if (required[k]) least = std::min(least, margins[k]);
+  }
+  if (least != nominal.margin) return false;
+  for (ParameterSensitivity& p : r.parameters) {
+    const double s =
+        step * uncertainty.parameters()[static_cast<std::size_t>(p.parameter)].sigma_per_unit;
+    double plus = std::numeric_limits<double>::infinity(), minus = plus;
+    for (std::size_t k = 0; k < margins.size(); ++k) {
+      if (!required[k]) continue;
+      plus = std::min(plus, margins[k] + s * p.per_sigma[k]);
+      minus = std::min(minus, margins[k] - s * p.per_sigma[k]);
+    }
+    p.design_margin_per_sigma = (plus - minus) / (2.0 * s);
+  }
   return true;
 }
 
@@ -138,12 +184,33 @@ SensitivityResult margin_sensitivity(const UncertaintyModel& uncertainty,
   if (!(sens.step > 0.0 && sens.step <= 1.0)) {
     throw InputError("sensitivity step: must lie in (0, 1]; got " + std::to_string(sens.step));
   }
-  SensitivityResult r;
-  r.method = sens.method;
-  if (sens.method == SensitivityMethod::finite_difference ||
-      !tangent_differences(uncertainty, options, point, design, sens.step, r)) {
-    r.method = SensitivityMethod::finite_difference;
-    full_differences(uncertainty, options, point, design, sens.step, r);
+  // The tangent needs a trimmed nominal; otherwise (and on request) the re-trimmed
+  // differences. Either at step h and, for Richardson, h / 2, from one tangent.
+  const PlantSensitivity plant =
+      sens.method == SensitivityMethod::tangent
+          ? plant_sensitivity(uncertainty, point, design.lambda, design.rho)
+          : PlantSensitivity{};
+  const bool tangent = sens.method == SensitivityMethod::tangent && plant.open.trim.ok();
+  const auto differences = [&](double step) {
+    SensitivityResult r;
+    r.method = tangent ? SensitivityMethod::tangent : SensitivityMethod::finite_difference;
+    if (tangent) {
+      tangent_differences(uncertainty, options, plant, design, step, r);
+    } else {
+      full_differences(uncertainty, options, point, design, step, r);
+    }
+    return r;
+  };
+  SensitivityResult r = differences(sens.step);
+  if (sens.richardson) extrapolate(r, differences(0.5 * sens.step));
+  if (sens.design_margin_from_requirements) {
+    // The nominal's margins (judging its linear model equals the full evaluation).
+    const CandidateEvaluation nominal =
+        tangent ? evaluate_linear_candidate(plant.open, options, design)
+                : evaluate_candidate(uncertainty.nominal(), options, point, design);
+    ++r.evaluations;
+    design_margin_from_requirements(nominal, sens.step, uncertainty,
+                                    required_requirements(options), r);
   }
   std::stable_sort(r.parameters.begin(), r.parameters.end(),
                    [](const ParameterSensitivity& a, const ParameterSensitivity& b) {
