@@ -3,8 +3,10 @@
 // states, so the actuator root never pairs with the slow speed root as a "phugoid".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -108,7 +110,6 @@ TEST(ModeNaming, LoneSlowSpeedRootIsANonOscillatoryPhugoid) {
   EXPECT_NEAR(modes.phugoid.time_to_half_s, std::log(2.0) / 0.03, 1e-6);
   expect_pair(modes.short_period, -2.0, 3.0, 1e-6);
 }
-
 
 // Participation shares (alpha + q, V + theta) of every root of A from Eigen's eigenvectors
 // (test::eigenvector_shares): a second route beside identify_modes' polynomial paths.
@@ -264,6 +265,158 @@ TEST(ModeNaming, MinDragScheduleHighKdPointNamesTheSplitAlphaQPair) {
   EXPECT_NEAR(cl.qualities.cap.value, cap, 1e-6 * cap);
   EXPECT_NEAR(cap, 2.29, 0.01);
   EXPECT_EQ(cl.qualities.level, 1);
+}
+
+// The short-period candidates of the documented rule, built here from Eigen's eigenvectors:
+// conjugate pairs and pairs of real roots whose roots each lie mostly (> 50 %) in the aircraft
+// states and carry more alpha + q than V + theta. The one with the largest mean alpha + q share
+// is the rule's short period when the phugoid candidate is disjoint from every short-period
+// candidate (in the Navion sweeps below the theta-integrator pair, 0.40 V + theta against 0.18
+// alpha + q): the joint score then differs between them by the alpha + q share alone.
+// Returns its roots and the number of candidates (found = false when there is none).
+struct ExpectedShortPeriod {
+  bool found = false;
+  int candidates = 0;
+  std::complex<double> s1, s2;
+};
+ExpectedShortPeriod expected_short_period(const Eigen::MatrixXd& A) {
+  const std::vector<RootShares> shares = every_root_shares(A);
+  const auto is_real_root = [](std::complex<double> s) {
+    return std::abs(s.imag()) <= 1e-9 * std::max(1.0, std::abs(s));
+  };
+  const auto eligible = [](const RootShares& r) {
+    return r.alpha_q + r.speed_theta > 0.5 && r.alpha_q > r.speed_theta;
+  };
+  ExpectedShortPeriod best;
+  double best_share = -1.0;
+  const auto consider = [&](const RootShares& a, const RootShares& b) {
+    ++best.candidates;
+    const double share = 0.5 * (a.alpha_q + b.alpha_q);
+    if (share > best_share) {
+      best_share = share;
+      best.found = true;
+      best.s1 = a.root;
+      best.s2 = b.root;
+    }
+  };
+  for (size_t i = 0; i < shares.size(); ++i) {
+    const RootShares& a = shares[i];
+    if (!is_real_root(a.root)) {
+      if (a.root.imag() > 0.0 && eligible(a)) consider(a, {std::conj(a.root), a.alpha_q, 0.0});
+      continue;
+    }
+    for (size_t j = i + 1; j < shares.size(); ++j) {
+      if (is_real_root(shares[j].root) && eligible(a) && eligible(shares[j]))
+        consider(a, shares[j]);
+    }
+  }
+  return best;
+}
+
+// Natural frequency squared of a pair: |s|^2 for a conjugate pair, s1 s2 for two real roots.
+double wn_squared(std::complex<double> s1, std::complex<double> s2) {
+  return std::abs((s1 * s2).real());
+}
+
+// Navion (Kp 1, Ki 2, tau 0.05 s) along Kd: the short-period pair reaches the real axis near
+// Kd 0.385 and splits into the alpha root and the pitch-rate root; the pitch-rate root then
+// meets the actuator root near Kd 0.411.
+struct NavionKdSweep {
+  Problem problem = load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/navion_nelson.yaml");
+  OpenLoopResult open = open_loop_of(problem);
+  ClosedLoopResult at(double Kd) const {
+    Gains g;
+    g.Kp = 1.0;
+    g.Ki = 2.0;
+    g.Kd = Kd;
+    return evaluate_closed_loop(open, problem.controller, g, problem.requirements);
+  }
+};
+
+TEST(ModeNaming, ShortPeriodStaysContinuousWhereRateFeedbackSplitsTheAlphaQPair) {
+  // Kd 0.30 -> 0.405 in steps of 0.0005 through the split: at every point the named short
+  // period is the candidate of the rule computed here from Eigen's eigenvectors, and its
+  // wn, zeta and CAP change by at most 2 % (zeta: 0.02) from one point to the next (wn^2 = s1 s2
+  // is smooth through the split although the roots are not).
+  const NavionKdSweep sweep;
+  ASSERT_TRUE(sweep.open.ok());
+  const double n_alpha = sweep.open.n_alpha_g_per_rad;
+  bool seen_pair = false, seen_split = false;
+  double last_wn = 0.0, last_zeta = 0.0, last_cap = 0.0;
+  for (int k = 0; k <= 210; ++k) {
+    const double Kd = 0.30 + 0.0005 * k;
+    const ClosedLoopResult cl = sweep.at(Kd);
+    const ExpectedShortPeriod expected = expected_short_period(cl.system.A);
+    ASSERT_TRUE(expected.found) << "Kd " << Kd;
+    const double wn2 = wn_squared(expected.s1, expected.s2);
+    const double wn = std::sqrt(wn2);
+    const double zeta = -(expected.s1 + expected.s2).real() / (2.0 * wn);
+    for (const ModeAnalysis& modes : {cl.modes, identify_modes(cl.system.A)}) {
+      ASSERT_TRUE(modes.short_period.found) << "Kd " << Kd;
+      EXPECT_NEAR(modes.short_period.wn_rad_s, wn, 1e-6 * wn) << "Kd " << Kd;
+      EXPECT_NEAR(modes.short_period.zeta, zeta, 1e-6) << "Kd " << Kd;
+    }
+    EXPECT_NEAR(cl.qualities.cap.value, wn2 / n_alpha, 1e-6 * wn2 / n_alpha) << "Kd " << Kd;
+    EXPECT_TRUE(cl.modes.phugoid.oscillatory) << "the theta-integrator pair, Kd " << Kd;
+    (cl.modes.short_period.oscillatory ? seen_pair : seen_split) = true;
+    if (k > 0) {
+      EXPECT_LT(std::abs(wn - last_wn), 0.02 * last_wn) << "Kd " << Kd;
+      EXPECT_LT(std::abs(zeta - last_zeta), 0.02) << "Kd " << Kd;
+      EXPECT_LT(std::abs(wn2 / n_alpha - last_cap), 0.02 * last_cap) << "Kd " << Kd;
+    }
+    last_wn = wn;
+    last_zeta = zeta;
+    last_cap = wn2 / n_alpha;
+  }
+  EXPECT_TRUE(seen_pair);
+  EXPECT_TRUE(seen_split);
+}
+
+TEST(ModeNaming, PitchRateRootMergingWithTheActuatorLeavesOnlyTheNewPair) {
+  // Where the pitch-rate root of the split pair meets the actuator root (Navion, Kd between
+  // 0.410 and 0.4125) no naming by pole pairs keeps CAP continuous: before the merger the
+  // pair (alpha, q) carries the most alpha + q (the rule's short period, CAP s_alpha s_q /
+  // (n/alpha) ~ 3.4); after it the one short-period candidate left is the new pair (zeta ~
+  // 0.999, CAP |s|^2 / (n/alpha) ~ 8.8), continuous only with (q, actuator) before it. The
+  // named short period jumps with the poles; numbers from Eigen's eigenvectors here.
+  const NavionKdSweep sweep;
+  ASSERT_TRUE(sweep.open.ok());
+  const double n_alpha = sweep.open.n_alpha_g_per_rad;
+  const ClosedLoopResult before = sweep.at(0.410), after = sweep.at(0.4125);
+  const std::vector<RootShares> roots_before = every_root_shares(before.system.A);
+  std::vector<RootShares> split;  // the three real roots faster than -1 1/s: alpha, q, actuator
+  for (const RootShares& r : roots_before) {
+    if (std::abs(r.root.imag()) == 0.0 && r.root.real() < -1.0) split.push_back(r);
+  }
+  ASSERT_EQ(split.size(), 3u);
+  std::sort(split.begin(), split.end(),
+            [](const RootShares& a, const RootShares& b) { return a.root.real() > b.root.real(); });
+  const RootShares &alpha = split[0], &q = split[1], &actuator = split[2];
+  EXPECT_NEAR(alpha.root.real(), -4.17, 0.01);
+  EXPECT_NEAR(q.root.real(), -9.00, 0.01);
+  EXPECT_NEAR(actuator.root.real(), -10.54, 0.01);
+  EXPECT_GT(alpha.alpha_q + q.alpha_q, q.alpha_q + actuator.alpha_q);
+  const ExpectedShortPeriod expected_before = expected_short_period(before.system.A);
+  EXPECT_NEAR(wn_squared(expected_before.s1, expected_before.s2), (alpha.root * q.root).real(),
+              1e-9);
+  EXPECT_NEAR(before.qualities.cap.value, (alpha.root * q.root).real() / n_alpha, 1e-6);
+  EXPECT_NEAR(before.qualities.cap.value, 3.43, 0.01);
+
+  const ExpectedShortPeriod expected_after = expected_short_period(after.system.A);
+  ASSERT_EQ(expected_after.candidates, 1);
+  const double cap_after = wn_squared(expected_after.s1, expected_after.s2) / n_alpha;
+  ASSERT_TRUE(after.modes.short_period.oscillatory);
+  EXPECT_NEAR(after.modes.short_period.root1.real(), expected_after.s1.real(), 1e-6);
+  EXPECT_NEAR(std::abs(after.modes.short_period.root1.imag()), std::abs(expected_after.s1.imag()),
+              1e-6);
+  EXPECT_GT(after.modes.short_period.zeta, 0.99);
+  EXPECT_NEAR(after.qualities.cap.value, cap_after, 1e-6 * cap_after);
+  EXPECT_NEAR(cap_after, 8.80, 0.01);
+  // Continuity at the merger would need (q, actuator) before it: its CAP is within 10 % of the
+  // new pair's, the named (alpha, q) less than half of it.
+  const double cap_q_actuator = (q.root * actuator.root).real() / n_alpha;
+  EXPECT_NEAR(cap_q_actuator, cap_after, 0.1 * cap_after);
+  EXPECT_LT(before.qualities.cap.value, 0.5 * cap_after);
 }
 
 }  // namespace

@@ -68,6 +68,12 @@ struct ModeAnalysis {
 ///   alpha + q plus V + theta participation. Without a phugoid candidate the short period is
 ///   the candidate with the largest alpha + q share, and the phugoid the mostly-aircraft real
 ///   root with the largest V + theta share (Mode::single_root, non-oscillatory).
+/// The named short period is continuous in the gains while its candidate persists, also where
+/// rate feedback splits the pair into two real roots (wn^2 = s1 s2 is smooth there). It jumps
+/// where the pitch-rate root of the split pair meets the actuator root and leaves the real axis
+/// with it (zeta ~ 1): the new pair is then the only candidate, and no naming by pole pairs can
+/// be continuous there (it would need (q, actuator) before the merger and (alpha, q) after the
+/// split; Navion, Kp 1, Ki 2: CAP 3.43 at Kd 0.410, 8.80 at Kd 0.4125; docs/closed-loop.md).
 /// Every other pole (for an attitude loop, the oscillation of theta and its integrator) is
 /// judged by the non-classical pole requirement (closed_loop_poles) and the attitude response by
 /// bandwidth and command response. MIL-HDBK-1797 4.2.1.2 judges a highly augmented aircraft by
