@@ -1,6 +1,7 @@
 #include "morphfq/analysis/command_response.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -27,6 +28,14 @@ constexpr double kActiveAmplitude = 1e-4;
 // smaller than the band is still found.
 constexpr double kEnvelopeFraction = 0.1;
 constexpr int kMaxSteps = 20000;
+// One exact evaluation of the exponentials at a polishing point t gives every derivative of a
+// channel there: the root is taken from the Taylor polynomial of this degree about t, and
+// accepted when the Taylor remainder bounds its error by kRootTolerance of the bracket.
+constexpr int kTaylorDegree = 5;
+constexpr double kRootTolerance = 1e-13;
+// 1 / j!, j = 0..kTaylorDegree + 1.
+constexpr std::array<double, kTaylorDegree + 2> kInverseFactorial = {
+    1.0, 1.0, 1.0 / 2.0, 1.0 / 6.0, 1.0 / 24.0, 1.0 / 120.0, 1.0 / 720.0};
 
 // a b without the C99 Annex G checks for infinite and NaN parts that operator* makes (the
 // poles and coefficients here are finite).
@@ -37,23 +46,41 @@ Complex times(Complex a, Complex b) {
 // The exponentials exp(p_i t) of the poles, advanced on a grid by multiplication.
 struct Exponentials {
   int n = 0;
-  std::array<Complex, kMaxExponentials> value{};
+  std::array<Complex, kMaxExponentials> value;
 };
 
+// exp(p t) = exp(Re p t) (cos(Im p t) + j sin(Im p t)); a real pole needs no sine.
+Complex exp_of(Complex p, double t) {
+  const double magnitude = std::exp(p.real() * t);
+  if (p.imag() == 0.0) return {magnitude, 0.0};
+  return {magnitude * std::cos(p.imag() * t), magnitude * std::sin(p.imag() * t)};
+}
+
+// |z| without hypot's overflow guards (the poles and coefficients here are moderate).
+double size_of(Complex z) { return std::sqrt(std::norm(z)); }
+
 // One channel y(t) = final + sum_i Re(c_i exp(p_i t)) with its derivative coefficients
-// c_i p_i^k, k = 0..kOrders-1.
+// c_i p_i^k, k = 0..kOrders-1, and their sizes |c_i p_i^k|.
 template <int kOrders>
 struct Channel {
   int n = 0;
   double final_value = 0.0;
-  std::array<std::array<Complex, kMaxExponentials>, kOrders> d{};
+  std::array<Complex, kMaxExponentials> poles;
+  std::array<double, kMaxExponentials> pole_size;
+  std::array<std::array<Complex, kMaxExponentials>, kOrders> d;
+  std::array<std::array<double, kMaxExponentials>, kOrders> d_size;
 
   explicit Channel(const ExponentialSum& s) : n(s.count), final_value(s.final_value) {
     for (int i = 0; i < n; ++i) {
+      poles[i] = s.poles[i];
+      pole_size[i] = size_of(s.poles[i]);
       Complex c = s.coefficients[i];
+      double c_size = size_of(c);
       for (int k = 0; k < kOrders; ++k) {
         d[k][i] = c;
+        d_size[k][i] = c_size;
         c = times(c, s.poles[i]);
+        c_size *= pole_size[i];
       }
     }
   }
@@ -65,32 +92,20 @@ struct Channel {
     }
     return sum;
   }
-  // Every derivative 0..kOrders-1 at e in one pass over the terms.
-  std::array<double, kOrders> all(const Exponentials& e) const {
-    std::array<double, kOrders> sum{};
+  // The derivatives 0..kCount-1 at e in one pass over the terms.
+  template <int kCount>
+  std::array<double, kCount> first(const Exponentials& e) const {
+    static_assert(kCount <= kOrders);
+    std::array<double, kCount> sum{};
     sum[0] = final_value;
     for (int i = 0; i < n; ++i) {
-      for (int k = 0; k < kOrders; ++k) {
+      for (int k = 0; k < kCount; ++k) {
         sum[k] += d[k][i].real() * e.value[i].real() - d[k][i].imag() * e.value[i].imag();
       }
     }
     return sum;
   }
 };
-
-// exp(p t) = exp(Re p t) (cos(Im p t) + j sin(Im p t)); a real pole needs no sine.
-Complex exp_of(Complex p, double t) {
-  const double magnitude = std::exp(p.real() * t);
-  if (p.imag() == 0.0) return {magnitude, 0.0};
-  return {magnitude * std::cos(p.imag() * t), magnitude * std::sin(p.imag() * t)};
-}
-
-Exponentials exponentials(const ExponentialSum& s, double t) {
-  Exponentials e;
-  e.n = s.count;
-  for (int i = 0; i < s.count; ++i) e.value[i] = exp_of(s.poles[i], t);
-  return e;
-}
 
 // The value and slope of a function at both ends of a bracket [a, b] (fa, fb of opposite
 // signs).
@@ -120,38 +135,132 @@ double hermite_root(const Bracket& x) {
     }
     double next = slope != 0.0 ? u - value / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - u) <= 1e-7) return next;  // a start: the exact Newton refines it
+    if (std::abs(next - u) <= 1e-7) return next;  // a start: the exact evaluation refines it
     u = next;
   }
   return u;
 }
 
-// Root of f in the bracket x: safeguarded Newton from the root of the cubic Hermite
-// interpolant (an O(h^4) start), falling back to bisection whenever a step leaves the
-// bracket. Newton converges quadratically with f''/f' of the order of 1/(b - a) (the grid is
-// fine against every active pole), so a step below 1e-6 (b - a) leaves an error near
-// 1e-12 (b - a): the next iterate is returned without another evaluation. f(t) returns
-// {f, f'}.
-template <typename F>
-double polish_root(F f, const Bracket& x) {
-  double a = x.a, b = x.b, fa = x.fa;
+// The function whose root is polished: f(t) = scale (y^(order)(t) - offset) for a channel y.
+struct RootFunction {
+  int order = 0;
+  double offset = 0.0, scale = 1.0;
+};
+
+// A polished root and, for order >= 1, y^(order - 1) there (the peak value of a derivative's
+// root).
+struct Root {
+  double t = 0.0;
+  double below = 0.0;
+};
+
+// The Taylor expansion about t of a channel's derivatives, from one exact evaluation of
+// exp(p_i t): derivative[j] = y^(low + j)(t) with low = max(order - 1, 0), and the bound of
+// the degree-kTaylorDegree remainder of f at a step delta (weight_i = |scale c_i p_i^order
+// exp(p_i t)|):
+//   |f(t + delta) - P(delta)| <= sum_i weight_i x_i^(K+1) / (K+1)! e^(x_i),  x_i = |p_i delta|.
+struct TaylorExpansion {
+  std::array<double, kTaylorDegree + 2> derivative{};
+  std::array<double, kMaxExponentials> weight{}, pole_size{};
+  int n = 0;
+
+  double remainder_bound(double delta) const {
+    double bound = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double x = pole_size[i] * std::abs(delta);
+      double power = x;
+      for (int k = 0; k < kTaylorDegree; ++k) power *= x;
+      bound += weight[i] * power * (x <= 1.0 ? M_E : std::exp(x));
+    }
+    return bound * kInverseFactorial[kTaylorDegree + 1];
+  }
+};
+
+template <int kOrders>
+TaylorExpansion taylor_expansion(const Channel<kOrders>& y, const RootFunction& f, double t) {
+  TaylorExpansion x;
+  x.n = y.n;
+  const int low = std::max(f.order - 1, 0);
+  assert(low + kTaylorDegree + 2 <= kOrders);
+  for (int i = 0; i < y.n; ++i) {
+    const Complex p = y.poles[i];
+    const double magnitude = std::exp(p.real() * t);
+    const Complex e = p.imag() == 0.0 ? Complex{magnitude, 0.0}
+                                      : Complex{magnitude * std::cos(p.imag() * t),
+                                                magnitude * std::sin(p.imag() * t)};
+    x.weight[i] = std::abs(f.scale) * y.d_size[f.order][i] * magnitude;
+    x.pole_size[i] = y.pole_size[i];
+    for (int j = 0; j < kTaylorDegree + 2; ++j) {
+      x.derivative[j] += y.d[low + j][i].real() * e.real() - y.d[low + j][i].imag() * e.imag();
+    }
+  }
+  if (low == 0) x.derivative[0] += y.final_value;
+  return x;
+}
+
+// Root of f in the bracket x. From the root of the cubic Hermite interpolant (an O(h^4)
+// start), each exact evaluation at t gives the Taylor polynomial P of f about t, whose root
+// t + delta (Newton on P, polynomial arithmetic only) is accepted when the remainder bound
+// at delta over |P'(delta)| is within kRootTolerance (b - a): from the Hermite start one
+// evaluation normally suffices (|p delta| ~ 1e-3: a remainder near 1e-18). Otherwise the
+// next evaluation is at t + delta, or at the bracket's midpoint when that leaves it.
+template <int kOrders>
+Root polish_root(const Channel<kOrders>& y, const RootFunction& f, const Bracket& x) {
+  double a = x.a, b = x.b;
+  const bool negative_at_a = x.fa < 0.0;
+  const double tolerance = kRootTolerance * (b - a);
+  const int shift = f.order > 0 ? 1 : 0;  // derivative[shift + j] = y^(order + j)
   double t = a + (b - a) * hermite_root(x);
-  const double accept = 1e-6 * (b - a);
   for (int iteration = 0; iteration < 60; ++iteration) {
-    const auto [value, slope] = f(t);
-    if (value == 0.0) return t;
-    if ((value < 0.0) == (fa < 0.0)) {
+    const TaylorExpansion taylor = taylor_expansion(y, f, t);
+    // P(delta) = sum_j coefficient[j] delta^j, coefficient[j] = f^(j)(t) / j!.
+    std::array<double, kTaylorDegree + 1> coefficient;
+    for (int j = 0; j <= kTaylorDegree; ++j) {
+      coefficient[j] = f.scale * taylor.derivative[shift + j] * kInverseFactorial[j];
+    }
+    coefficient[0] -= f.scale * f.offset;
+    const auto below_at = [&](double delta) {  // y^(order - 1)(t + delta), degree K + 1
+      double value = 0.0;
+      for (int j = kTaylorDegree + 1; j >= 0; --j) {
+        value = value * delta + taylor.derivative[j] * kInverseFactorial[j];
+      }
+      return value;
+    };
+    if (coefficient[0] == 0.0) return {t, below_at(0.0)};
+    if ((coefficient[0] < 0.0) == negative_at_a) {
       a = t;
-      fa = value;
     } else {
       b = t;
     }
-    double next = slope != 0.0 ? t - value / slope : 0.5 * (a + b);
-    if (!(next > a && next < b)) next = 0.5 * (a + b);
-    if (std::abs(next - t) <= accept || b - a <= 1e-13 * std::max(1.0, b)) return next;
-    t = next;
+    if (b - a <= 1e-13 * std::max(1.0, std::abs(b))) return {t, below_at(0.0)};
+    // Newton on P from delta = 0; t + delta is accepted when |f(t + delta)| <= |P(delta)| +
+    // remainder is within tolerance |P'(delta)|, i.e. its error within the tolerance.
+    const auto polynomial = [&](double delta) {
+      double value = coefficient[kTaylorDegree], slope = 0.0;
+      for (int j = kTaylorDegree - 1; j >= 0; --j) {
+        slope = slope * delta + value;
+        value = value * delta + coefficient[j];
+      }
+      return std::pair<double, double>{value, slope};
+    };
+    double delta = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      const auto [value, slope] = polynomial(delta);
+      if (slope == 0.0) break;
+      const double step = value / slope;
+      delta -= step;
+      if (!(t + delta >= a && t + delta <= b) || std::abs(step) <= 0.1 * tolerance) break;
+    }
+    if (t + delta >= a && t + delta <= b) {
+      const auto [value, slope] = polynomial(delta);
+      if (std::abs(value) + taylor.remainder_bound(delta) <= tolerance * std::abs(slope)) {
+        return {t + delta, below_at(delta)};
+      }
+    }
+    const double next = t + delta;
+    t = next > a && next < b ? next : 0.5 * (a + b);
   }
-  return t;
+  return {t, taylor_expansion(y, f, t).derivative[0]};
 }
 
 // The grid step of pole p while it is active: an eighth period pi / (4 |Im p|) of an
@@ -164,31 +273,25 @@ double pole_step(Complex p) {
   return im > 1e-9 * std::abs(p) ? std::min(0.25 * M_PI / im, 1.0 / -p.real()) : 1.0 / std::abs(p);
 }
 
-// The grid step at time t: the smallest step of the poles still active (pole i until
-// active_until[i], when its term has decayed below kActiveAmplitude of its channel's scale);
-// with none active, the largest step (the slowest pole's).
-double grid_step(int n, const std::array<double, kMaxExponentials>& step,
-                 const std::array<double, kMaxExponentials>& active_until, double t) {
-  double h = kInf, slowest = 0.0;
-  for (int i = 0; i < n; ++i) {
-    if (t < active_until[i]) h = std::min(h, step[i]);
-    slowest = std::max(slowest, step[i]);
+// Reorders the terms of theta (and of the elevator, which shares its poles) so that the real
+// poles come first, and returns their count: the march advances a real pole's exponential
+// with one product.
+int real_poles_first(ExponentialSum& theta, ExponentialSum& elevator) {
+  const bool with_elevator = elevator.count == theta.count;
+  int n_real = 0;
+  for (int i = 0; i < theta.count; ++i) {
+    if (theta.poles[i].imag() != 0.0) continue;
+    for (int j = i; j > n_real; --j) {
+      std::swap(theta.poles[j], theta.poles[j - 1]);
+      std::swap(theta.coefficients[j], theta.coefficients[j - 1]);
+      if (with_elevator) {
+        std::swap(elevator.poles[j], elevator.poles[j - 1]);
+        std::swap(elevator.coefficients[j], elevator.coefficients[j - 1]);
+      }
+    }
+    ++n_real;
   }
-  return std::isfinite(h) ? h : slowest;
-}
-
-// Whether the march has every figure. The envelope E(t) = sum_i envelope_i bounds
-// |theta - final| from t on. Below kEnvelopeFraction of the band nothing is left to find (an
-// overshoot smaller than the band is still found). Without the elevator channel it may stop
-// earlier: once the 90 % rise is past and E(t) is inside the band (no later exit) and below the
-// largest excess found (no later, higher peak).
-bool march_done(int n, const std::array<double, kMaxExponentials>& envelope, double band,
-                double peak_excess, bool rise_found, bool with_elevator) {
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) sum += envelope[i];
-  const double floor = kEnvelopeFraction * band;
-  if (sum <= floor) return true;
-  return rise_found && !with_elevator && sum <= band && sum <= peak_excess;
+  return n_real;
 }
 
 double clamp_margin(double m) { return std::clamp(m, -kMarginClamp, kMarginClamp); }
@@ -252,8 +355,11 @@ bool step_of_rational(const Complex* poles, int n, const double* num, double lea
 // Long function: one pass over the grid gathers every figure (rise crossings, peak, settling
 // entry, elevator and rate peaks), and the closures below share the march's state; split into
 // functions they would pass that state around by a dozen references (~200 lines).
-CommandResponse command_response_of(const ExponentialSum& theta, const ExponentialSum& elevator,
+CommandResponse command_response_of(const ExponentialSum& theta_terms,
+                                    const ExponentialSum& elevator_terms,
                                     bool elevator_direct_feedthrough, double settling_band_pct) {
+  ExponentialSum theta = theta_terms, elevator = elevator_terms;
+  const int n_real = real_poles_first(theta, elevator);
   CommandResponse r;
   r.settling_band_pct = settling_band_pct;
   r.computed = true;
@@ -261,31 +367,36 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
   for (int i = 0; i < theta.count; ++i) r.stable = r.stable && theta.poles[i].real() < 0.0;
   if (!r.stable) return r;
 
-  const Channel<3> y(theta);     // theta, its rate, its acceleration
-  const Channel<4> e(elevator);  // elevator, rate, and two more derivatives
+  // theta with its derivatives for the march (0..2) and the Taylor polish of its crossings
+  // (order 0) and extrema (order 1); the elevator likewise for its extrema (order 1) and
+  // those of its rate (order 2).
+  const Channel<kTaylorDegree + 2> y(theta);
+  const Channel<kTaylorDegree + 3> e(elevator);
   const bool with_elevator = elevator.count > 0;
   const double yf = theta.final_value;
   r.final_value = yf;
   r.steady_state_error_pct = 100.0 * std::abs(1.0 - yf);
   const double band = 0.01 * settling_band_pct * std::abs(yf);
 
-  // Channel scales for the active-pole test: amplitude_i exp(Re p_i t) = kActiveAmplitude at
-  // t = active_until_i.
-  std::array<double, kMaxExponentials> magnitude{}, active_until{}, step{};
+  // The march follows fade_i = exp(Re p_i t): the envelope E(t) = sum_i |c_i| fade_i bounds
+  // |theta - final| from t on (every Re p_i < 0); pole i sets the grid step while its term's
+  // amplitude relative to its channel's scale, amplitude_i fade_i, exceeds kActiveAmplitude,
+  // i.e. while fade_i > active_fade_i = kActiveAmplitude / amplitude_i.
+  std::array<double, kMaxExponentials> magnitude{}, active_fade{}, step{};
   double elevator_scale = std::abs(elevator.final_value);
   for (int i = 0; i < elevator.count; ++i) {
-    elevator_scale = std::max(elevator_scale, std::abs(elevator.coefficients[i]));
+    elevator_scale = std::max(elevator_scale, size_of(elevator.coefficients[i]));
   }
+  double slowest_step = 0.0;
   for (int i = 0; i < theta.count; ++i) {
-    magnitude[i] = std::abs(theta.coefficients[i]);
+    magnitude[i] = size_of(theta.coefficients[i]);
     double amplitude = magnitude[i] / std::max(std::abs(yf), 1e-12);
     if (with_elevator && elevator_scale > 0.0) {
-      amplitude += std::abs(elevator.coefficients[i]) / elevator_scale;
+      amplitude += size_of(elevator.coefficients[i]) / elevator_scale;
     }
-    active_until[i] = amplitude > kActiveAmplitude
-                          ? std::log(amplitude / kActiveAmplitude) / -theta.poles[i].real()
-                          : 0.0;
+    active_fade[i] = amplitude > kActiveAmplitude ? kActiveAmplitude / amplitude : kInf;
     step[i] = pole_step(theta.poles[i]);
+    slowest_step = std::max(slowest_step, step[i]);
   }
 
   Exponentials now;  // exp(p_i 0) = 1
@@ -301,19 +412,6 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
   double settle = std::abs(y0 - yf) > band ? kNaN : 0.0;
   double elevator_peak = 0.0, rate_peak = 0.0;
 
-  // The value and derivative of channel k at time s, for the root polishing.
-  const auto theta_at = [&](int k) {
-    return [&, k](double s) {
-      const Exponentials x = exponentials(theta, s);
-      return std::pair<double, double>{y.at(k, x) - (k == 0 ? yf : 0.0), y.at(k + 1, x)};
-    };
-  };
-  const auto elevator_at = [&](int k) {
-    return [&, k](double s) {
-      const Exponentials x = exponentials(elevator, s);
-      return std::pair<double, double>{e.at(k, x), e.at(k + 1, x)};
-    };
-  };
   const auto note_theta = [&](double s, double value) {
     if (sign * (value - yf) > sign * (peak - yf)) {
       peak = value;
@@ -345,47 +443,75 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
       settle = kNaN;
     }
   };
-  // A first crossing of the fraction `level` of the change inside [a, b].
+  // A first crossing of the fraction `level` of the change inside [a, b]: the root of
+  // (y - y0) / change - level.
   const auto rise_crossing = [&](double level, double a, double ua, double dya, double b, double ub,
                                  double dyb) {
-    return polish_root(
-        [&](double s) {
-          const auto [v, dv] = theta_at(0)(s);
-          return std::pair<double, double>{(v + yf - y0) / change - level, dv / change};
-        },
-        Bracket{a, ua - level, dya / change, b, ub - level, dyb / change});
+    return polish_root(y, RootFunction{0, y0 + level * change, 1.0 / change},
+                       Bracket{a, ua - level, dya / change, b, ub - level, dyb / change})
+        .t;
   };
 
-  // The march: `now` holds exp(p_i t), advanced in place by exp(p_i h); ya (theta and its
-  // first two derivatives) and ea (the elevator and three derivatives) at t; envelope[i] =
-  // |c_i| exp(Re p_i t), whose sum bounds |theta - final| from t on (every Re p_i < 0).
+  // The march: `now` holds exp(p_i t), advanced in place by the multipliers exp(p_i h), and
+  // fade_i; ya (theta and its first two derivatives) and ea (the elevator and three
+  // derivatives) at t. One pass over the terms per step advances them and sums theta's
+  // derivatives, the envelope and the step the active poles allow (the smallest step of the
+  // poles still active; with none active, the slowest pole's). Every Re p_i < 0.
   std::array<Complex, kMaxExponentials> multiplier{};
-  std::array<double, kMaxExponentials> envelope = magnitude, decay{};
-  double h_used = 0.0;
+  std::array<double, kMaxExponentials> fade{}, decay{};
+  fade.fill(1.0);
+  double h_used = 0.0, envelope = 0.0, allowed = kInf;
+  for (int i = 0; i < theta.count; ++i) {
+    envelope += magnitude[i];
+    if (1.0 > active_fade[i]) allowed = std::min(allowed, step[i]);
+  }
   int steps = 0;
-  std::array<double, 3> ya = y.all(now);
+  const double inverse_change = 1.0 / change;
+  double ua = 0.0;
+  std::array<double, 3> ya = y.first<3>(now);
   std::array<double, 4> ea{};
-  if (with_elevator) ea = e.all(now);
-  while (!march_done(theta.count, envelope, band, sign * (peak - yf), !std::isnan(t_high),
-                     with_elevator) &&
-         steps++ < kMaxSteps) {
-    const double h = grid_step(theta.count, step, active_until, t);
+  if (with_elevator) ea = e.first<4>(now);
+  const double envelope_floor = kEnvelopeFraction * band;
+  // Whether the march has every figure. Below kEnvelopeFraction of the band nothing is left to
+  // find (an overshoot smaller than the band is still found). Without the elevator channel it
+  // may stop earlier: once the 90 % rise is past and E(t) is inside the band (no later exit)
+  // and below the largest excess found (no later, higher peak).
+  const auto march_done = [&] {
+    if (envelope <= envelope_floor) return true;
+    return !std::isnan(t_high) && !with_elevator && envelope <= band &&
+           envelope <= sign * (peak - yf);
+  };
+  while (!march_done() && steps++ < kMaxSteps) {
+    const double h = std::isfinite(allowed) ? allowed : slowest_step;
     if (h != h_used) {
       for (int i = 0; i < theta.count; ++i) {
         multiplier[i] = exp_of(theta.poles[i], h);
-        decay[i] = std::sqrt(std::norm(multiplier[i]));  // exp(Re p h)
+        decay[i] = i < n_real ? multiplier[i].real() : size_of(multiplier[i]);  // exp(Re p h)
       }
       h_used = h;
     }
-    for (int i = 0; i < theta.count; ++i) {
-      now.value[i] = times(now.value[i], multiplier[i]);
-      envelope[i] *= decay[i];
+    std::array<double, 3> yb = {yf, 0.0, 0.0};
+    envelope = 0.0;
+    allowed = kInf;
+    for (int i = 0; i < n_real; ++i) {  // exp(p t) real and positive: fade_i itself
+      const double x = now.value[i].real() * multiplier[i].real();
+      now.value[i] = x;
+      for (int k = 0; k < 3; ++k) yb[k] += y.d[k][i].real() * x;
+      envelope += magnitude[i] * x;
+      if (x > active_fade[i]) allowed = std::min(allowed, step[i]);
+    }
+    for (int i = n_real; i < theta.count; ++i) {
+      const Complex x = times(now.value[i], multiplier[i]);
+      now.value[i] = x;
+      fade[i] *= decay[i];
+      for (int k = 0; k < 3; ++k) yb[k] += y.d[k][i].real() * x.real() - y.d[k][i].imag() * x.imag();
+      envelope += magnitude[i] * fade[i];
+      if (fade[i] > active_fade[i]) allowed = std::min(allowed, step[i]);
     }
     const double b = t + h;
-    const std::array<double, 3> yb = y.all(now);
 
-    // Rise thresholds (first crossings).
-    const double ua = (ya[0] - y0) / change, ub = (yb[0] - y0) / change;
+    // Rise thresholds (first crossings) on u = (y - y0) / change.
+    const double ub = (yb[0] - y0) * inverse_change;
     if (std::isnan(t_low) && ua < 0.1 && ub >= 0.1) {
       t_low = rise_crossing(0.1, t, ua, ya[1], b, ub, yb[1]);
     }
@@ -403,11 +529,10 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
     // already decides that theta is outside in this step (the entry is polished at the end).
     const bool may_leave = deviation > 0.5 * band && deviation <= band;
     if ((ya[1] > 0.0) != (yb[1] > 0.0) && ya[1] != 0.0 && (may_peak || may_leave)) {
-      const double tp = polish_root(theta_at(1), Bracket{t, ya[1], ya[2], b, yb[1], yb[2]});
-      const double yp = y.at(0, exponentials(theta, tp));
-      note_theta(tp, yp);
-      settle_piece(t, ya[0], ya[1], tp, yp, 0.0);
-      settle_piece(tp, yp, 0.0, b, yb[0], yb[1]);
+      const Root extremum = polish_root(y, RootFunction{1}, Bracket{t, ya[1], ya[2], b, yb[1], yb[2]});
+      note_theta(extremum.t, extremum.below);
+      settle_piece(t, ya[0], ya[1], extremum.t, extremum.below, 0.0);
+      settle_piece(extremum.t, extremum.below, 0.0, b, yb[0], yb[1]);
     } else {
       settle_piece(t, ya[0], ya[1], b, yb[0], yb[1]);
     }
@@ -415,27 +540,24 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
 
     if (with_elevator) {
       note_elevator(now);
-      const std::array<double, 4> eb = e.all(now);
+      const std::array<double, 4> eb = e.first<4>(now);
       if ((ea[1] > 0.0) != (eb[1] > 0.0) && ea[1] != 0.0) {
-        const double tp = polish_root(elevator_at(1), Bracket{t, ea[1], ea[2], b, eb[1], eb[2]});
-        elevator_peak = std::max(elevator_peak, std::abs(e.at(0, exponentials(elevator, tp))));
+        const Root extremum = polish_root(e, RootFunction{1}, Bracket{t, ea[1], ea[2], b, eb[1], eb[2]});
+        elevator_peak = std::max(elevator_peak, std::abs(extremum.below));
       }
       if ((ea[2] > 0.0) != (eb[2] > 0.0) && ea[2] != 0.0) {
-        const double tp = polish_root(elevator_at(2), Bracket{t, ea[2], ea[3], b, eb[2], eb[3]});
-        rate_peak = std::max(rate_peak, std::abs(e.at(1, exponentials(elevator, tp))));
+        const Root extremum = polish_root(e, RootFunction{2}, Bracket{t, ea[2], ea[3], b, eb[2], eb[3]});
+        rate_peak = std::max(rate_peak, std::abs(extremum.below));
       }
       ea = eb;
     }
     t = b;
     ya = yb;
+    ua = ub;
   }
   if (entry) {
-    settle = polish_root(
-        [&](double s) {
-          const auto [v, dv] = theta_at(0)(s);
-          return std::pair<double, double>{entry_side * v - band, entry_side * dv};
-        },
-        entry_piece);
+    // g = side (y - yf) - band = side (y - (yf + side band)).
+    settle = polish_root(y, RootFunction{0, yf + entry_side * band, entry_side}, entry_piece).t;
   }
   if (with_elevator) {
     elevator_peak = std::max(elevator_peak, std::abs(elevator.final_value));

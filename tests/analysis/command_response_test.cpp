@@ -7,9 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -323,6 +326,136 @@ TEST(CommandResponse, TheReportsBandwidthBlockReadsBackToTheSameFigures) {
   EXPECT_FALSE(none.found);
   EXPECT_TRUE(std::isnan(none.omega_bw_rad_s) && std::isnan(none.tau_p_s));
   EXPECT_EQ(none.level, 4);
+}
+
+// y^(k)(t) of an exponential sum, each term's std::exp evaluated directly at t.
+double sum_derivative(const ExponentialSum& s, int k, double t) {
+  double value = k == 0 ? s.final_value : 0.0;
+  for (int i = 0; i < s.count; ++i) {
+    value += (s.coefficients[i] * std::pow(s.poles[i], k) * std::exp(s.poles[i] * t)).real();
+  }
+  return value;
+}
+
+// The root of f in [a, b] (f(a), f(b) of opposite signs) by bisection down to 1e-14 b.
+template <typename F>
+double bisected_root(F f, double a, double b) {
+  const bool negative_at_a = f(a) < 0.0;
+  while (b - a > 1e-14 * std::max(1.0, b)) {
+    const double m = 0.5 * (a + b);
+    if ((f(m) < 0.0) == negative_at_a) {
+      a = m;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+// The figures of a step y (final 1, y(0) = 0) from samples every 1/(40 max |p_i|) until the
+// envelope is below 1e-3 of the band, each sign change bisected: first crossings of 10 % and
+// 90 %, the last entry into the band, the largest y - 1, and the largest |y'| and |y''| (at
+// the samples and at the bisected roots of the next derivative).
+struct BisectedFigures {
+  double rise_s = 0.0, settling_s = 0.0, overshoot_pct = 0.0;
+  double peak_rate = 0.0, peak_acceleration = 0.0;
+};
+BisectedFigures bisected_figures(const ExponentialSum& s, double band) {
+  double fastest = 0.0, slowest = std::numeric_limits<double>::infinity(), amplitude = 0.0;
+  for (int i = 0; i < s.count; ++i) {
+    fastest = std::max(fastest, std::abs(s.poles[i]));
+    slowest = std::min(slowest, -s.poles[i].real());
+    amplitude += std::abs(s.coefficients[i]);
+  }
+  const double dt = 1.0 / (40.0 * fastest), t_end = std::log(amplitude / (1e-3 * band)) / slowest;
+  const auto y = [&s](int k) { return [&s, k](double t) { return sum_derivative(s, k, t); }; };
+  BisectedFigures f;
+  double t10 = -1.0, t90 = -1.0, peak = 0.0;
+  std::array<double, 4> a = {y(0)(0.0), y(1)(0.0), y(2)(0.0), y(3)(0.0)};
+  f.peak_rate = std::abs(a[1]);
+  f.peak_acceleration = std::abs(a[2]);
+  for (long j = 0; j * dt < t_end; ++j) {
+    const double ta = j * dt, tb = ta + dt;
+    const std::array<double, 4> b = {y(0)(tb), y(1)(tb), y(2)(tb), y(3)(tb)};
+    if (t10 < 0.0 && b[0] >= 0.1) {
+      t10 = bisected_root([&](double t) { return y(0)(t) - 0.1; }, ta, tb);
+    }
+    if (t90 < 0.0 && b[0] >= 0.9) {
+      t90 = bisected_root([&](double t) { return y(0)(t) - 0.9; }, ta, tb);
+    }
+    if ((a[1] > 0.0) != (b[1] > 0.0)) {
+      peak = std::max(peak, y(0)(bisected_root(y(1), ta, tb)) - 1.0);
+    }
+    if ((a[2] > 0.0) != (b[2] > 0.0)) {
+      f.peak_rate = std::max(f.peak_rate, std::abs(y(1)(bisected_root(y(2), ta, tb))));
+    }
+    if ((a[3] > 0.0) != (b[3] > 0.0)) {
+      f.peak_acceleration =
+          std::max(f.peak_acceleration, std::abs(y(2)(bisected_root(y(3), ta, tb))));
+    }
+    peak = std::max(peak, b[0] - 1.0);
+    f.peak_rate = std::max(f.peak_rate, std::abs(b[1]));
+    f.peak_acceleration = std::max(f.peak_acceleration, std::abs(b[2]));
+    if (std::abs(a[0] - 1.0) > band && std::abs(b[0] - 1.0) <= band) {
+      const double side = a[0] > 1.0 ? 1.0 : -1.0;
+      f.settling_s =
+          bisected_root([&](double t) { return side * (y(0)(t) - 1.0) - band; }, ta, tb);
+    }
+    a = b;
+  }
+  f.rise_s = t90 - t10;
+  f.overshoot_pct = 100.0 * peak;
+  return f;
+}
+
+// The Taylor-polished roots of the march (one exact evaluation of the exponentials gives the
+// Taylor polynomial of degree 5 about the Hermite start) against bisection of the directly
+// evaluated sum, on random sums of up to six modes (real and oscillatory poles from -0.1 to
+// -30 1/s, final 1, y(0) = 0), with and without an elevator channel (here theta's rate: its
+// peak is the largest |theta'|, its rate's the largest |theta''|). Overshoots below a tenth of
+// the band are not compared: the march ends where the envelope falls below that.
+TEST(CommandResponse, PolishedFiguresOfRandomSumsMatchABisectionOfTheDirectSum) {
+  std::mt19937_64 random(16);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int compared_overshoots = 0;
+  for (int k = 0; k < 40; ++k) {
+    ExponentialSum theta;
+    theta.final_value = 1.0;
+    theta.count = 1 + k % 6;
+    double start = theta.final_value;
+    for (int i = 0; i < theta.count; ++i) {
+      const double re = -std::exp(std::log(0.1) + unit(random) * std::log(300.0));
+      const double im = unit(random) < 0.5 ? 0.0 : -re * std::exp(-2.0 + 4.0 * unit(random));
+      theta.poles[i] = {re, im};
+      theta.coefficients[i] = {unit(random) - 0.5, im != 0.0 ? unit(random) - 0.5 : 0.0};
+      start += theta.coefficients[i].real();
+    }
+    theta.coefficients[0] -= start;  // y(0) = 0
+    ExponentialSum rate = theta;
+    rate.final_value = 0.0;
+    for (int i = 0; i < theta.count; ++i) rate.coefficients[i] *= theta.poles[i];
+    const double band_pct = k % 3 == 0 ? 5.0 : 2.0;
+    const BisectedFigures reference = bisected_figures(theta, 0.01 * band_pct);
+    const CommandResponse search = command_response_of(theta, ExponentialSum{}, false, band_pct);
+    const CommandResponse full = command_response_of(theta, rate, false, band_pct);
+    for (const CommandResponse* r : {&search, &full}) {
+      ASSERT_TRUE(r->computed && r->stable) << k;
+      EXPECT_NEAR(r->rise_time_s, reference.rise_s, 1e-10 * std::max(1.0, reference.rise_s)) << k;
+      EXPECT_NEAR(r->settling_time_s, reference.settling_s,
+                  1e-10 * std::max(1.0, reference.settling_s))
+          << k;
+      if (reference.overshoot_pct > 0.1 * band_pct) {
+        EXPECT_NEAR(r->overshoot_pct, reference.overshoot_pct, 1e-9) << k;
+        ++compared_overshoots;
+      }
+    }
+    EXPECT_NEAR(full.peak_elevator_per_command, reference.peak_rate, 1e-10 * reference.peak_rate)
+        << k;
+    EXPECT_NEAR(full.peak_elevator_rate_per_command_1_s, reference.peak_acceleration,
+                1e-10 * reference.peak_acceleration)
+        << k;
+  }
+  EXPECT_GE(compared_overshoots, 20);
 }
 
 // Issue 16 quotes an independent linear model of the default problem (lambda = rho = 0,

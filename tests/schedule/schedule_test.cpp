@@ -558,7 +558,9 @@ TEST(Schedule, UntrimmableGridPointIsReportedNotHidden) {
   o.envelope.altitude_min_m = o.envelope.altitude_max_m = 4000.0;
   o.envelope.speed_points = 3;
   o.envelope.altitude_points = 1;
-  o.first_point_evaluations = 1000;  // enough for a design at 40 m/s, 4000 m
+  // The library's default budget: with 1000 the design at 40 m/s, 4000 m turned on round-off
+  // (a settling time changed by 3e-13 relative made it miss Level 1 at 600-1300 evaluations).
+  o.first_point_evaluations = 1500;
   o.transition.enabled = false;
   const ScheduleResult r = synthesize_schedule(model, o);
   ASSERT_EQ(r.points.size(), 3u);

@@ -60,12 +60,18 @@ bool step_of_rational(const std::complex<double>* poles, int n, const double* nu
 /// elevator rate is its derivative; `elevator_direct_feedthrough` marks an elevator that
 /// jumps at t = 0 (ideal actuator): infinite rate). The settling time is the last root of
 /// |y - y_final| = band |y_final| before the envelope E(t) = sum_i |c_i| exp(Re p_i t) falls
-/// below the band, found on a grid fine against every pole still active (a quarter period
-/// of an oscillatory pole, at most a time constant) and polished by safeguarded Newton;
-/// peaks are polished roots of the derivatives. The march ends when E(t) is below a tenth of
-/// the band, or, without the elevator channel (the search), as soon as the 90 % rise is past
-/// and E(t) is inside the band and below the largest excess found: no later exit or higher
-/// peak is then possible.
+/// below the band, found on a grid fine against every pole still active (an eighth period
+/// of an oscillatory pole, at most a time constant; the exponentials advanced by one product
+/// per step, the multipliers exp(p_i h) recomputed only when the step changes) and polished;
+/// peaks are polished roots of the derivatives. A root is polished from the root of the cubic
+/// Hermite interpolant of its grid step: one exact evaluation of exp(p_i t) there gives every
+/// derivative, and the root of the degree-5 Taylor polynomial about that point is accepted
+/// when the remainder bound puts its error below 1e-13 of the step (normally at once; else
+/// the evaluation is repeated there, bisecting when it leaves the bracket); the peak value
+/// comes from the same polynomial. The march ends when E(t) is below a tenth of the band,
+/// or, without the elevator channel (the search), as soon as the 90 % rise is past and E(t)
+/// is inside the band and below the largest excess found: no later exit or higher peak is
+/// then possible.
 CommandResponse command_response_of(const ExponentialSum& theta, const ExponentialSum& elevator,
                                     bool elevator_direct_feedthrough, double settling_band_pct);
 
