@@ -135,7 +135,7 @@ double hermite_root(const Bracket& x) {
     }
     double next = slope != 0.0 ? u - value / slope : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - u) <= 1e-7) return next;  // a start: the exact evaluation refines it
+    if (std::abs(next - u) <= 1e-4) return next;  // a start: the Taylor polish refines it
     u = next;
   }
   return u;
