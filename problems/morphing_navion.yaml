@@ -51,7 +51,7 @@ controller:
   actuator_time_constant_s: 0.05
   bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
     Kp: [0.0, 5.0]
-    Ki: [0.0, 12.0]
+    Ki: [0.0, 12.0]       # the single design keeps Ki 12: every wider box's design fails the 50 Hz check
     Kd: [0.0, 2.0]
     b: [0.0, 1.0]
     Tf_s: [0.0, 2.0]
@@ -61,6 +61,11 @@ design:
   local: LN_COBYLA
   max_evaluations: 4000
   seed: 1
+envelope:               # morphfq schedule (docs/schedule.md); the other keys keep their defaults
+  # The grid designs' tie-break (docs/schedule.md "The gains stage") judges the bilinear
+  # interpolation of the grid designs half a cell away; a global quadratic through the same
+  # designs leaves 8 of 153 verification points below Level 1.
+  schedule: bilinear
 uncertainty:            # morphfq robust (docs/robust.md)
   fit_scale: 1.0        # the fitted surfaces' covariance, on: the table has 3 degrees of freedom
   samples: 1000

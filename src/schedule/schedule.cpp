@@ -10,6 +10,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -274,6 +275,47 @@ ContinuationStart continuation_start(const AircraftModel& model, const ScheduleO
   return start;
 }
 
+// A grid design. max_margin: the margin is the design's own objective, so the gains stage's
+// tie-break (gain_regularisation.hpp) is its extra penalty, the morphing free (the half-cell
+// points fly the candidate's shape): without it Ki walks to its box bound and neighbouring
+// designs end on either side of the mode-naming switches (docs/schedule.md). The first grid
+// point (no designed neighbour) is designed without it and then polished locally with it. The
+// tie-broken design is kept when it is Level 1 with margin >= required_margin + margin_reserve
+// at the grid point, else the design without it (on a coarse grid the half-cell points are
+// far and hard to keep). min_drag / min_power: the plain design (their gains stage carries
+// the tie-break).
+DesignResult grid_design(const AircraftModel& model, const ScheduleOptions& o, DesignOptions d,
+                         const OperatingPoint& point,
+                         const std::vector<const SchedulePoint*>& designed, int& evaluations) {
+  const auto plain_design = [&](const DesignOptions& options) {
+    DesignResult r = design_controller(model, point, options);
+    evaluations += r.optimizer.evaluations;
+    return r;
+  };
+  if (performance_objective(o.design.objective)) return plain_design(d);
+  std::optional<DesignResult> plain;
+  if (designed.empty()) {
+    plain = plain_design(d);
+    if (!plain->feasible) return *plain;
+    d.initial = plain->design;
+    d.algorithm = "none";
+    d.local = local_algorithm(o.design);
+    d.max_evaluations = o.continuation_evaluations;
+  }
+  int half_cell_evaluations = 0;
+  DesignOptions tie_break = d;
+  tie_break.extra_penalty =
+      gain_stage_penalty(model, o, tie_break, point, designed, &half_cell_evaluations);
+  DesignResult tie_broken = design_controller(model, point, tie_break);
+  evaluations += tie_broken.optimizer.evaluations + half_cell_evaluations;
+  if (tie_broken.feasible &&
+      tie_broken.margin >= o.design.required_margin + o.envelope.margin_reserve) {
+    return tie_broken;
+  }
+  if (!plain) plain = plain_design(d);
+  return better(*plain, tie_broken) ? *plain : tie_broken;
+}
+
 // Designs one grid point. `neighbours` are the already designed lower-speed and
 // lower-altitude neighbours (continuation); empty: from scratch.
 SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOptions& o, int i,
@@ -299,8 +341,7 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
     d.algorithm = global_algorithm(o.design);
     d.max_evaluations = o.first_point_evaluations;
     s.start = "global";
-    DesignResult result = design_controller(model, point, d);
-    s.evaluations = result.optimizer.evaluations;
+    DesignResult result = grid_design(model, o, d, point, usable, s.evaluations);
     if (performance_objective(o.design.objective) && gains_can_finish(result)) {
       const DesignPoint own = result.design;  // no neighbours: nothing to anchor to
       result = most_margin_gains(model, o, point, std::move(result), own, 0.0, {}, s.evaluations);
@@ -324,8 +365,7 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
   d.local = local_algorithm(o.design);
   d.max_evaluations = o.continuation_evaluations;
   s.start = "continuation";
-  DesignResult result = design_controller(model, point, d);
-  s.evaluations = result.optimizer.evaluations;
+  DesignResult result = grid_design(model, o, d, point, usable, s.evaluations);
   if (!result.feasible && performance) {
     DesignResult restarted = restart_with_new_gains(model, point, d, s.evaluations);
     if (better(restarted, result)) result = std::move(restarted);
@@ -334,8 +374,7 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
   if (!result.feasible) {
     d.algorithm = global_algorithm(o.design);
     d.max_evaluations = o.first_point_evaluations;
-    DesignResult global = design_controller(model, point, d);
-    s.evaluations += global.optimizer.evaluations;
+    DesignResult global = grid_design(model, o, d, point, usable, s.evaluations);
     if (better(global, result)) result = std::move(global);
     s.start = "continuation+global";
   }

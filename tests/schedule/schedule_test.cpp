@@ -54,6 +54,17 @@ const ScheduleResult& one_thread() {
   return r;
 }
 
+/// The default problem with the global quadratic schedule instead of its bilinear one.
+const ScheduleResult& polynomial_schedule() {
+  static const ScheduleResult r = [] {
+    ScheduleOptions o = defaults().options;
+    o.envelope.schedule = ScheduleForm::polynomial;
+    o.transition.enabled = false;
+    return synthesize_schedule(defaults().model, o);
+  }();
+  return r;
+}
+
 /// Continuation, two threads.
 const ScheduleResult& two_threads() {
   static const ScheduleResult r = [] {
@@ -249,7 +260,7 @@ TEST(Schedule, FittedScheduleIsLevel1AtEveryCellMidpoint) {
 }
 
 TEST(Schedule, VerificationEvaluatesTheFitNotTheGridDesign) {
-  const ScheduleResult& r = one_thread();
+  const ScheduleResult& r = polynomial_schedule();
   ASSERT_TRUE(r.fit.ok);
   const VerificationPoint& p = r.verification.points[1];  // (42.5 m/s, 0 m): between grid speeds
   EXPECT_FALSE(p.on_grid);
@@ -265,6 +276,51 @@ TEST(Schedule, VerificationEvaluatesTheFitNotTheGridDesign) {
                std::pow(a, lambda.basis.exponents[k].second);
   }
   EXPECT_NEAR(fitted.lambda, std::clamp(by_hand, 0.0, 1.0), 1e-12);
+}
+
+// The default problem's bilinear schedule at an edge midpoint, by hand: the mean of the two
+// grid designs beside it (clamped into the bounds, which the mean of two in-bound values is).
+TEST(Schedule, DefaultBilinearScheduleFliesTheMeanOfTheGridDesignsAtAnEdgeMidpoint) {
+  const ScheduleResult& r = one_thread();
+  ASSERT_EQ(defaults().options.envelope.schedule, ScheduleForm::bilinear);
+  const VerificationPoint& p = r.verification.points[1];  // (42.5 m/s, 0 m)
+  ASSERT_FALSE(p.on_grid);
+  ASSERT_EQ(p.speed_m_s, 42.5);
+  ASSERT_EQ(p.altitude_m, 0.0);
+  const SchedulePoint *a = nullptr, *b = nullptr;
+  for (const SchedulePoint& g : r.points) {
+    if (g.altitude_m == 0.0 && g.speed_m_s == 40.0) a = &g;
+    if (g.altitude_m == 0.0 && g.speed_m_s == 45.0) b = &g;
+  }
+  ASSERT_TRUE(a && b);
+  EXPECT_NEAR(p.scheduled.lambda, 0.5 * (a->design.lambda + b->design.lambda), 1e-12);
+  EXPECT_NEAR(p.scheduled.gains.Kp, 0.5 * (a->design.gains.Kp + b->design.gains.Kp), 1e-12);
+  EXPECT_NEAR(p.scheduled.gains.Ki, 0.5 * (a->design.gains.Ki + b->design.gains.Ki), 1e-12);
+}
+
+// Issue 19: the max_margin grid designs' tie-break keeps Ki off its box [0, 12] (the second
+// computation: the same schedule with both tie-break weights 0, where Ki sits on the box at 27
+// of 45 grid points) and the schedule still verifies.
+TEST(Schedule, MaxMarginTieBreakKeepsKiOffItsBoxAndTheScheduleVerifies) {
+  const auto on_ki_box = [](const ScheduleResult& r) {
+    int count = 0;
+    for (const SchedulePoint& p : r.points) {
+      for (const std::string& g : p.pinned_gains) count += g == "Ki" ? 1 : 0;
+    }
+    return count;
+  };
+  ScheduleOptions untied = defaults().options;
+  untied.gain_neighbourhood_weight = 0.0;
+  untied.gain_effort_weight = 0.0;
+  untied.transition.enabled = false;
+  const ScheduleResult without = synthesize_schedule(defaults().model, untied);
+  const ScheduleResult& with = one_thread();
+  EXPECT_GE(on_ki_box(without), 20);
+  EXPECT_LE(on_ki_box(with), 2);
+  EXPECT_EQ(with.feasible_points(), 45);
+  EXPECT_EQ(with.verification.failures, 0);
+  // The tie-break's half-cell evaluations count: more evaluations than without it.
+  EXPECT_GT(with.evaluations, 2 * without.evaluations);
 }
 
 TEST(Schedule, FitReportsResidualsOfEveryScheduledQuantity) {
@@ -560,6 +616,7 @@ TEST(Schedule, UntrimmableGridPointIsReportedNotHidden) {
   o.envelope.altitude_points = 1;
   o.first_point_evaluations = 1000;  // enough for a design at 40 m/s, 4000 m
   o.transition.enabled = false;
+  o.envelope.schedule = ScheduleForm::polynomial;  // a bilinear schedule needs every point
   const ScheduleResult r = synthesize_schedule(model, o);
   ASSERT_EQ(r.points.size(), 3u);
   EXPECT_FALSE(r.points[0].feasible);

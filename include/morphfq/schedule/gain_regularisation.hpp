@@ -12,7 +12,9 @@
 // edge midpoint the verification judges; toward a neighbour still to be designed the candidate
 // itself (that neighbour's own stage then judges the midpoint). A point that does not trim is
 // skipped (the gains cannot change the trim). m_floor = required_margin + margin_reserve; the
-// effort sum runs over the structure's feedback gains (GainInfo::effort).
+// effort sum runs over the structure's feedback gains (GainInfo::effort). The max_margin grid
+// designs take the same penalty in their own search (the morphing free: the half-cell points
+// fly the candidate's shape; a half-cell point that does not trim is skipped there too).
 #include <functional>
 #include <vector>
 

@@ -65,11 +65,12 @@ struct ScheduleOptions {
   /// (independent designs, for comparison).
   bool continuation = true;
   int first_point_evaluations = 1500;  ///< >= 1
-  /// min_drag / min_power: the gains stage's tie-break (schedule/gain_regularisation.hpp):
-  /// the weight on the margin shortfall below required_margin + margin_reserve half a grid
-  /// cell away (0: off), >= 0, and the weight on the gain effort sum (K / K_upper)^2 (0:
-  /// off), >= 0. The defaults keep problems/morphing_min_drag.yaml off its Ki box and
-  /// verifying (docs/schedule.md "The gains stage").
+  /// The grid designs' tie-break (schedule/gain_regularisation.hpp; min_drag / min_power: in
+  /// the gains stage, max_margin: in the grid design itself): the weight on the margin
+  /// shortfall below required_margin + margin_reserve half a grid cell away (0: off), >= 0,
+  /// and the weight on the gain effort sum (K / K_upper)^2 (0: off), >= 0. The defaults keep
+  /// problems/morphing_min_drag.yaml and the default problem off their Ki box (but for 2 of
+  /// the default's 45 grid points) and verifying (docs/schedule.md "The gains stage").
   double gain_neighbourhood_weight = 0.5;
   double gain_effort_weight = 0.2;
   int continuation_evaluations = 250;  ///< >= 1
