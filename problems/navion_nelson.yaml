@@ -41,5 +41,10 @@ flight_condition:
 requirements:
   category: B
   class: I
+controller:
+  bounds:               # Ki above the default box [0, 2], where it was pinned; the design's
+    Kp: [0.0, 5.0]      # Ki 3.76 is the same with any Ki box from 5 to 30
+    Ki: [0.0, 10.0]
+    Kd: [0.0, 2.0]
 design:
   fix_morphing: true    # fixed coefficients: there is nothing to morph, design the gains only

@@ -599,5 +599,25 @@ TEST(Design, TimeLimitStopsTheSearchWithItsBestPoint) {
   EXPECT_TRUE(std::isfinite(r.margin));
 }
 
+// Issue 19: navion_nelson.yaml's Ki box [0, 10] leaves its design inside (the former default
+// box [0, 2] pinned Ki at 2), and a box twice as wide gives the same design (the second
+// computation): the box does not shape the optimum.
+TEST(Design, NavionNelsonKiIsInsideItsBoxAndUnchangedByAWiderBox) {
+  const Problem problem =
+      load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/navion_nelson.yaml");
+  const AircraftModel model = AircraftModel::from_problem(problem);
+  ASSERT_EQ(problem.controller.Ki.upper, 10.0);
+  const DesignResult r = design_controller(problem, model);
+  ASSERT_TRUE(r.feasible);
+  EXPECT_GT(r.design.gains.Ki, 2.5);  // above the former box
+  EXPECT_LT(r.design.gains.Ki, 0.9 * 10.0);
+  Problem wider = problem;
+  wider.controller.Ki.upper = 20.0;
+  const DesignResult w = design_controller(wider, AircraftModel::from_problem(wider));
+  ASSERT_TRUE(w.feasible);
+  EXPECT_NEAR(w.design.gains.Ki, r.design.gains.Ki, 0.02 * r.design.gains.Ki);
+  EXPECT_NEAR(w.margin, r.margin, 0.01);
+}
+
 }  // namespace
 }  // namespace morphfq
