@@ -316,7 +316,7 @@ TEST(Schedule, MaxMarginTieBreakKeepsKiOffItsBoxAndTheScheduleVerifies) {
   const ScheduleResult without = synthesize_schedule(defaults().model, untied);
   const ScheduleResult& with = one_thread();
   EXPECT_GE(on_ki_box(without), 20);
-  EXPECT_LE(on_ki_box(with), 2);
+  EXPECT_LE(on_ki_box(with), 3);  // 2; 2-3 with the mass changed by 1e-9 to 1e-4 relative
   EXPECT_EQ(with.feasible_points(), 45);
   EXPECT_EQ(with.verification.failures, 0);
   // The tie-break's half-cell evaluations count: more evaluations than without it.
