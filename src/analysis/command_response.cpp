@@ -43,10 +43,11 @@ Complex times(Complex a, Complex b) {
   return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
 }
 
-// The exponentials exp(p_i t) of the poles, advanced on a grid by multiplication.
+// The exponentials exp(p_i t) of the poles, advanced on a grid by multiplication: real and
+// imaginary parts in separate arrays (im = 0 for a real pole).
 struct Exponentials {
   int n = 0;
-  std::array<Complex, kMaxExponentials> value;
+  std::array<double, kMaxExponentials> re{}, im{};
 };
 
 // exp(p t) = exp(Re p t) (cos(Im p t) + j sin(Im p t)); a real pole needs no sine.
@@ -60,14 +61,14 @@ Complex exp_of(Complex p, double t) {
 double size_of(Complex z) { return std::sqrt(std::norm(z)); }
 
 // One channel y(t) = final + sum_i Re(c_i exp(p_i t)) with its derivative coefficients
-// c_i p_i^k, k = 0..kOrders-1, and their sizes |c_i p_i^k|.
+// c_i p_i^k, k = 0..kOrders-1 (real and imaginary parts apart), and their sizes |c_i p_i^k|.
 template <int kOrders>
 struct Channel {
   int n = 0;
   double final_value = 0.0;
   std::array<Complex, kMaxExponentials> poles;
   std::array<double, kMaxExponentials> pole_size;
-  std::array<std::array<Complex, kMaxExponentials>, kOrders> d;
+  std::array<std::array<double, kMaxExponentials>, kOrders> d_re, d_im;
   std::array<std::array<double, kMaxExponentials>, kOrders> d_size;
 
   explicit Channel(const ExponentialSum& s) : n(s.count), final_value(s.final_value) {
@@ -77,7 +78,8 @@ struct Channel {
       Complex c = s.coefficients[i];
       double c_size = size_of(c);
       for (int k = 0; k < kOrders; ++k) {
-        d[k][i] = c;
+        d_re[k][i] = c.real();
+        d_im[k][i] = c.imag();
         d_size[k][i] = c_size;
         c = times(c, s.poles[i]);
         c_size *= pole_size[i];
@@ -88,7 +90,7 @@ struct Channel {
   double at(int k, const Exponentials& e) const {
     double sum = k == 0 ? final_value : 0.0;
     for (int i = 0; i < n; ++i) {
-      sum += d[k][i].real() * e.value[i].real() - d[k][i].imag() * e.value[i].imag();
+      sum += d_re[k][i] * e.re[i] - d_im[k][i] * e.im[i];
     }
     return sum;
   }
@@ -100,7 +102,7 @@ struct Channel {
     sum[0] = final_value;
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < kCount; ++k) {
-        sum[k] += d[k][i].real() * e.value[i].real() - d[k][i].imag() * e.value[i].imag();
+        sum[k] += d_re[k][i] * e.re[i] - d_im[k][i] * e.im[i];
       }
     }
     return sum;
@@ -191,7 +193,7 @@ TaylorExpansion taylor_expansion(const Channel<kOrders>& y, const RootFunction& 
     x.weight[i] = std::abs(f.scale) * y.d_size[f.order][i] * magnitude;
     x.pole_size[i] = y.pole_size[i];
     for (int j = 0; j < kTaylorDegree + 2; ++j) {
-      x.derivative[j] += y.d[low + j][i].real() * e.real() - y.d[low + j][i].imag() * e.imag();
+      x.derivative[j] += y.d_re[low + j][i] * e.real() - y.d_im[low + j][i] * e.imag();
     }
   }
   if (low == 0) x.derivative[0] += y.final_value;
@@ -292,6 +294,57 @@ int real_poles_first(ExponentialSum& theta, ExponentialSum& elevator) {
     ++n_real;
   }
   return n_real;
+}
+
+// theta's march through the grid, term by term in structure-of-arrays form: the real poles
+// 0..n_real-1 (exp(p_i t) real and positive: fade_i itself), then the oscillatory ones.
+struct March {
+  int n = 0, n_real = 0;
+  double final_value = 0.0;
+  Exponentials now;  // exp(p_i t)
+  std::array<double, kMaxExponentials> m_re{}, m_im{};  // exp(p_i h)
+  std::array<double, kMaxExponentials> fade{}, decay{};  // exp(Re p_i t), exp(Re p_i h)
+  // c_i p_i^k, k = 0..2; |c_i|; the fade below which pole i is inactive; its grid step.
+  std::array<double, kMaxExponentials> d0_re{}, d0_im{}, d1_re{}, d1_im{}, d2_re{}, d2_im{};
+  std::array<double, kMaxExponentials> magnitude{}, active_fade{}, step{};
+};
+
+// theta and its first two derivatives at the next grid point, the envelope
+// E = sum_i |c_i| fade_i and the smallest step of the poles still active (fade_i >
+// active_fade_i; +inf with none) there.
+struct MarchSample {
+  std::array<double, 3> y;
+  double envelope = 0.0, allowed = kInf;
+};
+
+// One grid step: exp(p_i t) times exp(p_i h), fade_i times exp(Re p_i h); the sums in the
+// order of the terms.
+MarchSample advance(March& m) {
+  double y0 = m.final_value, y1 = 0.0, y2 = 0.0, envelope = 0.0, allowed = kInf;
+  for (int i = 0; i < m.n_real; ++i) {
+    const double x = m.now.re[i] * m.m_re[i];
+    m.now.re[i] = x;
+    y0 += m.d0_re[i] * x;
+    y1 += m.d1_re[i] * x;
+    y2 += m.d2_re[i] * x;
+    envelope += m.magnitude[i] * x;
+    if (x > m.active_fade[i]) allowed = std::min(allowed, m.step[i]);
+  }
+  for (int i = m.n_real; i < m.n; ++i) {
+    const double a_re = m.now.re[i], a_im = m.now.im[i];
+    const double x_re = a_re * m.m_re[i] - a_im * m.m_im[i];
+    const double x_im = a_re * m.m_im[i] + a_im * m.m_re[i];
+    m.now.re[i] = x_re;
+    m.now.im[i] = x_im;
+    const double fade = m.fade[i] * m.decay[i];
+    m.fade[i] = fade;
+    y0 += m.d0_re[i] * x_re - m.d0_im[i] * x_im;
+    y1 += m.d1_re[i] * x_re - m.d1_im[i] * x_im;
+    y2 += m.d2_re[i] * x_re - m.d2_im[i] * x_im;
+    envelope += m.magnitude[i] * fade;
+    if (fade > m.active_fade[i]) allowed = std::min(allowed, m.step[i]);
+  }
+  return {{y0, y1, y2}, envelope, allowed};
 }
 
 double clamp_margin(double m) { return std::clamp(m, -kMarginClamp, kMarginClamp); }
@@ -399,9 +452,10 @@ CommandResponse command_response_of(const ExponentialSum& theta_terms,
     slowest_step = std::max(slowest_step, step[i]);
   }
 
-  Exponentials now;  // exp(p_i 0) = 1
+  March march;
+  Exponentials& now = march.now;  // exp(p_i 0) = 1
   now.n = theta.count;
-  for (int i = 0; i < theta.count; ++i) now.value[i] = 1.0;
+  for (int i = 0; i < theta.count; ++i) now.re[i] = 1.0;
   double t = 0.0;
   const double y0 = y.at(0, now);
   const double change = yf - y0;
@@ -457,9 +511,21 @@ CommandResponse command_response_of(const ExponentialSum& theta_terms,
   // derivatives) at t. One pass over the terms per step advances them and sums theta's
   // derivatives, the envelope and the step the active poles allow (the smallest step of the
   // poles still active; with none active, the slowest pole's). Every Re p_i < 0.
-  std::array<Complex, kMaxExponentials> multiplier{};
-  std::array<double, kMaxExponentials> fade{}, decay{};
-  fade.fill(1.0);
+  march.n = theta.count;
+  march.n_real = n_real;
+  march.final_value = yf;
+  march.fade.fill(1.0);
+  for (int i = 0; i < theta.count; ++i) {
+    march.d0_re[i] = y.d_re[0][i];
+    march.d0_im[i] = y.d_im[0][i];
+    march.d1_re[i] = y.d_re[1][i];
+    march.d1_im[i] = y.d_im[1][i];
+    march.d2_re[i] = y.d_re[2][i];
+    march.d2_im[i] = y.d_im[2][i];
+  }
+  march.magnitude = magnitude;
+  march.active_fade = active_fade;
+  march.step = step;
   double h_used = 0.0, envelope = 0.0, allowed = kInf;
   for (int i = 0; i < theta.count; ++i) {
     envelope += magnitude[i];
@@ -485,29 +551,17 @@ CommandResponse command_response_of(const ExponentialSum& theta_terms,
     const double h = std::isfinite(allowed) ? allowed : slowest_step;
     if (h != h_used) {
       for (int i = 0; i < theta.count; ++i) {
-        multiplier[i] = exp_of(theta.poles[i], h);
-        decay[i] = i < n_real ? multiplier[i].real() : size_of(multiplier[i]);  // exp(Re p h)
+        const Complex multiplier = exp_of(theta.poles[i], h);
+        march.m_re[i] = multiplier.real();
+        march.m_im[i] = multiplier.imag();
+        march.decay[i] = i < n_real ? multiplier.real() : size_of(multiplier);  // exp(Re p h)
       }
       h_used = h;
     }
-    std::array<double, 3> yb = {yf, 0.0, 0.0};
-    envelope = 0.0;
-    allowed = kInf;
-    for (int i = 0; i < n_real; ++i) {  // exp(p t) real and positive: fade_i itself
-      const double x = now.value[i].real() * multiplier[i].real();
-      now.value[i] = x;
-      for (int k = 0; k < 3; ++k) yb[k] += y.d[k][i].real() * x;
-      envelope += magnitude[i] * x;
-      if (x > active_fade[i]) allowed = std::min(allowed, step[i]);
-    }
-    for (int i = n_real; i < theta.count; ++i) {
-      const Complex x = times(now.value[i], multiplier[i]);
-      now.value[i] = x;
-      fade[i] *= decay[i];
-      for (int k = 0; k < 3; ++k) yb[k] += y.d[k][i].real() * x.real() - y.d[k][i].imag() * x.imag();
-      envelope += magnitude[i] * fade[i];
-      if (fade[i] > active_fade[i]) allowed = std::min(allowed, step[i]);
-    }
+    const MarchSample sample = advance(march);
+    const std::array<double, 3>& yb = sample.y;
+    envelope = sample.envelope;
+    allowed = sample.allowed;
     const double b = t + h;
 
     // Rise thresholds (first crossings) on u = (y - y0) / change.
