@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -163,7 +164,8 @@ struct Root {
 //   |f(t + delta) - P(delta)| <= sum_i weight_i x_i^(K+1) / (K+1)! e^(x_i),  x_i = |p_i delta|.
 struct TaylorExpansion {
   std::array<double, kTaylorDegree + 2> derivative{};
-  std::array<double, kMaxExponentials> weight{}, pole_size{};
+  std::array<double, kMaxExponentials> weight;  // the first n set
+  const double* pole_size = nullptr;            // |p_i|, the channel's
   int n = 0;
 
   double remainder_bound(double delta) const {
@@ -182,8 +184,11 @@ template <int kOrders>
 TaylorExpansion taylor_expansion(const Channel<kOrders>& y, const RootFunction& f, double t) {
   TaylorExpansion x;
   x.n = y.n;
+  x.pole_size = y.pole_size.data();
   const int low = std::max(f.order - 1, 0);
   assert(low + kTaylorDegree + 2 <= kOrders);
+  // The sums in locals (kept in registers), term by term in order.
+  std::array<double, kTaylorDegree + 2> sum{};
   for (int i = 0; i < y.n; ++i) {
     const Complex p = y.poles[i];
     const double magnitude = std::exp(p.real() * t);
@@ -191,11 +196,11 @@ TaylorExpansion taylor_expansion(const Channel<kOrders>& y, const RootFunction& 
                                       : Complex{magnitude * std::cos(p.imag() * t),
                                                 magnitude * std::sin(p.imag() * t)};
     x.weight[i] = std::abs(f.scale) * y.d_size[f.order][i] * magnitude;
-    x.pole_size[i] = y.pole_size[i];
     for (int j = 0; j < kTaylorDegree + 2; ++j) {
-      x.derivative[j] += y.d_re[low + j][i] * e.real() - y.d_im[low + j][i] * e.imag();
+      sum[j] += y.d_re[low + j][i] * e.real() - y.d_im[low + j][i] * e.imag();
     }
   }
+  x.derivative = sum;
   if (low == 0) x.derivative[0] += y.final_value;
   return x;
 }
@@ -317,8 +322,19 @@ struct MarchSample {
   double envelope = 0.0, allowed = kInf;
 };
 
+// Two doubles in one register (the GCC/Clang vector extension): the products of two
+// oscillatory terms at once, each lane rounded as the scalar expression would be.
+typedef double Pair __attribute__((vector_size(2 * sizeof(double))));
+Pair load_pair(const double* p) {
+  Pair v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+void store_pair(double* p, Pair v) { std::memcpy(p, &v, sizeof v); }
+
 // One grid step: exp(p_i t) times exp(p_i h), fade_i times exp(Re p_i h); the sums in the
-// order of the terms.
+// order of the terms (the oscillatory terms two at a time, their products in the lanes of a
+// Pair, added to the sums lane 0 then lane 1).
 MarchSample advance(March& m) {
   double y0 = m.final_value, y1 = 0.0, y2 = 0.0, envelope = 0.0, allowed = kInf;
   for (int i = 0; i < m.n_real; ++i) {
@@ -330,7 +346,32 @@ MarchSample advance(March& m) {
     envelope += m.magnitude[i] * x;
     if (x > m.active_fade[i]) allowed = std::min(allowed, m.step[i]);
   }
-  for (int i = m.n_real; i < m.n; ++i) {
+  int i = m.n_real;
+  for (; i + 1 < m.n; i += 2) {
+    const Pair a_re = load_pair(&m.now.re[i]), a_im = load_pair(&m.now.im[i]);
+    const Pair b_re = load_pair(&m.m_re[i]), b_im = load_pair(&m.m_im[i]);
+    const Pair x_re = a_re * b_re - a_im * b_im;
+    const Pair x_im = a_re * b_im + a_im * b_re;
+    store_pair(&m.now.re[i], x_re);
+    store_pair(&m.now.im[i], x_im);
+    const Pair fade = load_pair(&m.fade[i]) * load_pair(&m.decay[i]);
+    store_pair(&m.fade[i], fade);
+    const Pair term0 = load_pair(&m.d0_re[i]) * x_re - load_pair(&m.d0_im[i]) * x_im;
+    const Pair term1 = load_pair(&m.d1_re[i]) * x_re - load_pair(&m.d1_im[i]) * x_im;
+    const Pair term2 = load_pair(&m.d2_re[i]) * x_re - load_pair(&m.d2_im[i]) * x_im;
+    const Pair bound = load_pair(&m.magnitude[i]) * fade;
+    y0 += term0[0];
+    y0 += term0[1];
+    y1 += term1[0];
+    y1 += term1[1];
+    y2 += term2[0];
+    y2 += term2[1];
+    envelope += bound[0];
+    envelope += bound[1];
+    if (fade[0] > m.active_fade[i]) allowed = std::min(allowed, m.step[i]);
+    if (fade[1] > m.active_fade[i + 1]) allowed = std::min(allowed, m.step[i + 1]);
+  }
+  for (; i < m.n; ++i) {
     const double a_re = m.now.re[i], a_im = m.now.im[i];
     const double x_re = a_re * m.m_re[i] - a_im * m.m_im[i];
     const double x_im = a_re * m.m_im[i] + a_im * m.m_re[i];
