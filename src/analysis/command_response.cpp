@@ -71,6 +71,9 @@ struct Channel {
   std::array<double, kMaxExponentials> pole_size;
   std::array<std::array<double, kMaxExponentials>, kOrders> d_re, d_im;
   std::array<std::array<double, kMaxExponentials>, kOrders> d_size;
+  // The same coefficients term by term (by_term_re[i][k] = Re c_i p_i^k): the Taylor
+  // expansion's sums over k are then contiguous and vectorise lane by lane.
+  std::array<std::array<double, kOrders>, kMaxExponentials> by_term_re, by_term_im;
 
   explicit Channel(const ExponentialSum& s) : n(s.count), final_value(s.final_value) {
     for (int i = 0; i < n; ++i) {
@@ -81,6 +84,8 @@ struct Channel {
       for (int k = 0; k < kOrders; ++k) {
         d_re[k][i] = c.real();
         d_im[k][i] = c.imag();
+        by_term_re[i][k] = c.real();
+        by_term_im[i][k] = c.imag();
         d_size[k][i] = c_size;
         c = times(c, s.poles[i]);
         c_size *= pole_size[i];
@@ -197,7 +202,7 @@ TaylorExpansion taylor_expansion(const Channel<kOrders>& y, const RootFunction& 
                                                 magnitude * std::sin(p.imag() * t)};
     x.weight[i] = std::abs(f.scale) * y.d_size[f.order][i] * magnitude;
     for (int j = 0; j < kTaylorDegree + 2; ++j) {
-      sum[j] += y.d_re[low + j][i] * e.real() - y.d_im[low + j][i] * e.imag();
+      sum[j] += y.by_term_re[i][low + j] * e.real() - y.by_term_im[i][low + j] * e.imag();
     }
   }
   x.derivative = sum;
