@@ -458,6 +458,50 @@ TEST(CommandResponse, PolishedFiguresOfRandomSumsMatchABisectionOfTheDirectSum) 
   EXPECT_GE(compared_overshoots, 20);
 }
 
+// The march advances oscillatory terms two at a time with a scalar tail: sums of 7-10 terms,
+// mostly oscillatory (odd and even pair counts, real poles before and between them), against
+// the same bisection of the direct sum.
+TEST(CommandResponse, FiguresOfLargeMostlyOscillatorySumsMatchABisectionOfTheDirectSum) {
+  std::mt19937_64 random(36);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int compared_overshoots = 0;
+  for (int k = 0; k < 12; ++k) {
+    ExponentialSum theta;
+    theta.final_value = 1.0;
+    theta.count = 7 + k % 4;
+    double start = theta.final_value;
+    for (int i = 0; i < theta.count; ++i) {
+      const double re = -std::exp(std::log(0.2) + unit(random) * std::log(100.0));
+      const double im = unit(random) < 0.25 ? 0.0 : -re * std::exp(-1.5 + 3.0 * unit(random));
+      theta.poles[i] = {re, im};
+      theta.coefficients[i] = {0.3 * (unit(random) - 0.5),
+                               im != 0.0 ? 0.3 * (unit(random) - 0.5) : 0.0};
+      start += theta.coefficients[i].real();
+    }
+    theta.coefficients[0] -= start;  // y(0) = 0
+    ExponentialSum rate = theta;
+    rate.final_value = 0.0;
+    for (int i = 0; i < theta.count; ++i) rate.coefficients[i] *= theta.poles[i];
+    const BisectedFigures reference = bisected_figures(theta, 0.02);
+    const CommandResponse search = command_response_of(theta, ExponentialSum{}, false, 2.0);
+    const CommandResponse full = command_response_of(theta, rate, false, 2.0);
+    for (const CommandResponse* r : {&search, &full}) {
+      ASSERT_TRUE(r->computed && r->stable) << k;
+      EXPECT_NEAR(r->rise_time_s, reference.rise_s, 1e-10 * std::max(1.0, reference.rise_s)) << k;
+      EXPECT_NEAR(r->settling_time_s, reference.settling_s,
+                  1e-10 * std::max(1.0, reference.settling_s))
+          << k;
+      if (reference.overshoot_pct > 0.2) {
+        EXPECT_NEAR(r->overshoot_pct, reference.overshoot_pct, 1e-9) << k;
+        ++compared_overshoots;
+      }
+    }
+    EXPECT_NEAR(full.peak_elevator_per_command, reference.peak_rate, 1e-10 * reference.peak_rate)
+        << k;
+  }
+  EXPECT_GE(compared_overshoots, 8);
+}
+
 // Issue 16 quotes an independent linear model of the default problem (lambda = rho = 0,
 // 60 m/s, 2000 m, fixed thrust, tau = 0.05 s): with b = 0.5, Kp 1.9, Ki 8, Kd 0.2 the 2 %
 // settling is about 3.7 s at 19 % overshoot, and the one-degree-of-freedom design it reports
