@@ -408,52 +408,79 @@ BisectedFigures bisected_figures(const ExponentialSum& s, double band) {
   return f;
 }
 
+// A random step response for the bisection tests: final value 1, y(0) = 0; |Re p| log-uniform
+// in [re_min, re_min re_ratio]; a term oscillatory with probability oscillatory_share, its
+// Im p / |Re p| = exp(u), u uniform in [-im_log_spread, im_log_spread]; coefficients uniform in
+// [-amplitude/2, amplitude/2].
+struct RandomSumShape {
+  double re_min = 0.1, re_ratio = 300.0;
+  double oscillatory_share = 0.5, im_log_spread = 2.0;
+  double amplitude = 1.0;
+};
+
+ExponentialSum random_step_sum(std::mt19937_64& random, int count, const RandomSumShape& shape) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ExponentialSum theta;
+  theta.final_value = 1.0;
+  theta.count = count;
+  double start = theta.final_value;
+  for (int i = 0; i < count; ++i) {
+    const double re = -std::exp(std::log(shape.re_min) + unit(random) * std::log(shape.re_ratio));
+    const double im = unit(random) < 1.0 - shape.oscillatory_share
+                          ? 0.0
+                          : -re * std::exp(-shape.im_log_spread +
+                                           2.0 * shape.im_log_spread * unit(random));
+    theta.poles[i] = {re, im};
+    theta.coefficients[i] = {shape.amplitude * (unit(random) - 0.5),
+                             im != 0.0 ? shape.amplitude * (unit(random) - 0.5) : 0.0};
+    start += theta.coefficients[i].real();
+  }
+  theta.coefficients[0] -= start;  // y(0) = 0
+  return theta;
+}
+
+// The figures of `theta` by the search path (no elevator channel) and with theta's rate as the
+// elevator channel (its peak is the largest |theta'|, its rate's the largest |theta''|) against
+// bisection of the directly evaluated sum. Overshoots below a tenth of the band are not
+// compared (the march ends where the envelope falls below that). Returns how many overshoots
+// were compared (of the two paths).
+int expect_figures_match_bisection(const ExponentialSum& theta, double band_pct, int k) {
+  ExponentialSum rate = theta;
+  rate.final_value = 0.0;
+  for (int i = 0; i < theta.count; ++i) rate.coefficients[i] *= theta.poles[i];
+  const BisectedFigures reference = bisected_figures(theta, 0.01 * band_pct);
+  const CommandResponse search = command_response_of(theta, ExponentialSum{}, false, band_pct);
+  const CommandResponse full = command_response_of(theta, rate, false, band_pct);
+  int compared_overshoots = 0;
+  for (const CommandResponse* r : {&search, &full}) {
+    EXPECT_TRUE(r->computed && r->stable) << k;
+    EXPECT_NEAR(r->rise_time_s, reference.rise_s, 1e-10 * std::max(1.0, reference.rise_s)) << k;
+    EXPECT_NEAR(r->settling_time_s, reference.settling_s,
+                1e-10 * std::max(1.0, reference.settling_s))
+        << k;
+    if (reference.overshoot_pct > 0.1 * band_pct) {
+      EXPECT_NEAR(r->overshoot_pct, reference.overshoot_pct, 1e-9) << k;
+      ++compared_overshoots;
+    }
+  }
+  EXPECT_NEAR(full.peak_elevator_per_command, reference.peak_rate, 1e-10 * reference.peak_rate)
+      << k;
+  EXPECT_NEAR(full.peak_elevator_rate_per_command_1_s, reference.peak_acceleration,
+              1e-10 * reference.peak_acceleration)
+      << k;
+  return compared_overshoots;
+}
+
 // The Taylor-polished roots of the march (one exact evaluation of the exponentials gives the
 // Taylor polynomial of degree 5 about the Hermite start) against bisection of the directly
 // evaluated sum, on random sums of up to six modes (real and oscillatory poles from -0.1 to
-// -30 1/s, final 1, y(0) = 0), with and without an elevator channel (here theta's rate: its
-// peak is the largest |theta'|, its rate's the largest |theta''|). Overshoots below a tenth of
-// the band are not compared: the march ends where the envelope falls below that.
+// -30 1/s), bands 2 % and 5 %.
 TEST(CommandResponse, PolishedFiguresOfRandomSumsMatchABisectionOfTheDirectSum) {
   std::mt19937_64 random(16);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   int compared_overshoots = 0;
   for (int k = 0; k < 40; ++k) {
-    ExponentialSum theta;
-    theta.final_value = 1.0;
-    theta.count = 1 + k % 6;
-    double start = theta.final_value;
-    for (int i = 0; i < theta.count; ++i) {
-      const double re = -std::exp(std::log(0.1) + unit(random) * std::log(300.0));
-      const double im = unit(random) < 0.5 ? 0.0 : -re * std::exp(-2.0 + 4.0 * unit(random));
-      theta.poles[i] = {re, im};
-      theta.coefficients[i] = {unit(random) - 0.5, im != 0.0 ? unit(random) - 0.5 : 0.0};
-      start += theta.coefficients[i].real();
-    }
-    theta.coefficients[0] -= start;  // y(0) = 0
-    ExponentialSum rate = theta;
-    rate.final_value = 0.0;
-    for (int i = 0; i < theta.count; ++i) rate.coefficients[i] *= theta.poles[i];
-    const double band_pct = k % 3 == 0 ? 5.0 : 2.0;
-    const BisectedFigures reference = bisected_figures(theta, 0.01 * band_pct);
-    const CommandResponse search = command_response_of(theta, ExponentialSum{}, false, band_pct);
-    const CommandResponse full = command_response_of(theta, rate, false, band_pct);
-    for (const CommandResponse* r : {&search, &full}) {
-      ASSERT_TRUE(r->computed && r->stable) << k;
-      EXPECT_NEAR(r->rise_time_s, reference.rise_s, 1e-10 * std::max(1.0, reference.rise_s)) << k;
-      EXPECT_NEAR(r->settling_time_s, reference.settling_s,
-                  1e-10 * std::max(1.0, reference.settling_s))
-          << k;
-      if (reference.overshoot_pct > 0.1 * band_pct) {
-        EXPECT_NEAR(r->overshoot_pct, reference.overshoot_pct, 1e-9) << k;
-        ++compared_overshoots;
-      }
-    }
-    EXPECT_NEAR(full.peak_elevator_per_command, reference.peak_rate, 1e-10 * reference.peak_rate)
-        << k;
-    EXPECT_NEAR(full.peak_elevator_rate_per_command_1_s, reference.peak_acceleration,
-                1e-10 * reference.peak_acceleration)
-        << k;
+    const ExponentialSum theta = random_step_sum(random, 1 + k % 6, RandomSumShape{});
+    compared_overshoots += expect_figures_match_bisection(theta, k % 3 == 0 ? 5.0 : 2.0, k);
   }
   EXPECT_GE(compared_overshoots, 20);
 }
@@ -463,41 +490,11 @@ TEST(CommandResponse, PolishedFiguresOfRandomSumsMatchABisectionOfTheDirectSum) 
 // the same bisection of the direct sum.
 TEST(CommandResponse, FiguresOfLargeMostlyOscillatorySumsMatchABisectionOfTheDirectSum) {
   std::mt19937_64 random(36);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const RandomSumShape shape{0.2, 100.0, 0.75, 1.5, 0.3};
   int compared_overshoots = 0;
   for (int k = 0; k < 12; ++k) {
-    ExponentialSum theta;
-    theta.final_value = 1.0;
-    theta.count = 7 + k % 4;
-    double start = theta.final_value;
-    for (int i = 0; i < theta.count; ++i) {
-      const double re = -std::exp(std::log(0.2) + unit(random) * std::log(100.0));
-      const double im = unit(random) < 0.25 ? 0.0 : -re * std::exp(-1.5 + 3.0 * unit(random));
-      theta.poles[i] = {re, im};
-      theta.coefficients[i] = {0.3 * (unit(random) - 0.5),
-                               im != 0.0 ? 0.3 * (unit(random) - 0.5) : 0.0};
-      start += theta.coefficients[i].real();
-    }
-    theta.coefficients[0] -= start;  // y(0) = 0
-    ExponentialSum rate = theta;
-    rate.final_value = 0.0;
-    for (int i = 0; i < theta.count; ++i) rate.coefficients[i] *= theta.poles[i];
-    const BisectedFigures reference = bisected_figures(theta, 0.02);
-    const CommandResponse search = command_response_of(theta, ExponentialSum{}, false, 2.0);
-    const CommandResponse full = command_response_of(theta, rate, false, 2.0);
-    for (const CommandResponse* r : {&search, &full}) {
-      ASSERT_TRUE(r->computed && r->stable) << k;
-      EXPECT_NEAR(r->rise_time_s, reference.rise_s, 1e-10 * std::max(1.0, reference.rise_s)) << k;
-      EXPECT_NEAR(r->settling_time_s, reference.settling_s,
-                  1e-10 * std::max(1.0, reference.settling_s))
-          << k;
-      if (reference.overshoot_pct > 0.2) {
-        EXPECT_NEAR(r->overshoot_pct, reference.overshoot_pct, 1e-9) << k;
-        ++compared_overshoots;
-      }
-    }
-    EXPECT_NEAR(full.peak_elevator_per_command, reference.peak_rate, 1e-10 * reference.peak_rate)
-        << k;
+    const ExponentialSum theta = random_step_sum(random, 7 + k % 4, shape);
+    compared_overshoots += expect_figures_match_bisection(theta, 2.0, k);
   }
   EXPECT_GE(compared_overshoots, 8);
 }
