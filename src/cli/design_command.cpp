@@ -93,14 +93,20 @@ void print_verdict(const Problem& problem, const DesignResult& r, const DesignOp
   }
 }
 
-// A check as value (level, margin). The phugoid damping of a lone real root is 1 by
-// definition (MIL-F-8785C 3.2.1.2 asks zeta_p of an oscillation): its margin is shown as
-// "real root" rather than as a number like +24 that never limits the design.
-std::string closed_check_cell(const QualityCheck& check, const Mode& phugoid) {
-  if (check.name == std::string_view("phugoid_damping") && phugoid.found && phugoid.single_root) {
+// A check as value (level, margin).
+std::string check_cell(const QualityCheck& check) {
+  return format("%.4g (L%d, %+.2f)", check.value, check.level, check.margin);
+}
+
+// The closed loop's check of `qualities`. Its phugoid damping of a lone real root is 1 by
+// definition (MIL-F-8785C 3.2.1.2 asks zeta_p of an oscillation): shown as "real root" rather
+// than as a margin like +24 that never limits the design.
+std::string closed_check_cell(const FlyingQualities& qualities, const QualityCheck& check,
+                              const Mode& phugoid) {
+  if (&check == &qualities.phugoid_damping && phugoid.found && phugoid.single_root) {
     return format("real root (L%d, pole table)", check.level);
   }
-  return format("%.4g (L%d, %+.2f)", check.value, check.level, check.margin);
+  return check_cell(check);
 }
 
 // Open and closed loop side by side: the modes, each required check, the level and the loop
@@ -120,9 +126,8 @@ void print_qualities_table(const DesignResult& r, const DesignOptions& options) 
   for (int i = 0; i < 4; ++i) {
     if (!closed_checks[i]->required) continue;
     table.add_row({std::string(closed_checks[i]->name),
-                   format("%.4g (L%d, %+.2f)", open_checks[i]->value, open_checks[i]->level,
-                          open_checks[i]->margin),
-                   closed_check_cell(*closed_checks[i], r.closed_loop.modes.phugoid),
+                   check_cell(*open_checks[i]),
+                   closed_check_cell(c, *closed_checks[i], r.closed_loop.modes.phugoid),
                    closed_checks[i]->requirement()});
   }
   table.add_row({"level", level_name(o.level), level_name(c.level), ""});

@@ -1,6 +1,5 @@
 #include "morphfq/robust/sampling.hpp"
 
-
 namespace morphfq {
 
 void draw_sample(const UncertaintyModel& model, std::uint64_t seed, std::uint64_t index,
