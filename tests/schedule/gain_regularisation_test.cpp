@@ -18,6 +18,19 @@ namespace {
 
 const std::string kShippedMinDrag = std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_min_drag.yaml";
 
+// The shipped min_drag problem, its aircraft and schedule options with the tie-break's two
+// weights, and the grid point 60 m/s, 2000 m.
+struct ShippedMinDragAt60 {
+  Problem problem = load_problem(kShippedMinDrag);
+  AircraftModel model = AircraftModel::from_problem(problem);
+  ScheduleOptions o = schedule_options_from_problem(problem);
+  OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  ShippedMinDragAt60(double neighbourhood_weight, double effort_weight) {
+    o.gain_neighbourhood_weight = neighbourhood_weight;
+    o.gain_effort_weight = effort_weight;
+  }
+};
+
 // The default envelope 40-80 m/s x 0-4000 m on a 9 x 5 grid: cells 5 m/s x 1000 m, so the
 // half-cell points lie 2.5 m/s and 500 m away; a corner keeps the two that stay inside.
 TEST(GainRegularisation, HalfCellPointsLieHalfACellAwayInsideTheEnvelope) {
@@ -47,12 +60,8 @@ TEST(GainRegularisation, HalfCellPointsLieHalfACellAwayInsideTheEnvelope) {
 // With the neighbourhood weight 0 the penalty is the effort term alone: w * sum (K / K_upper)^2
 // over the feedback gains Kp, Ki, Kd of the shipped problem's boxes (5, 30, 2), by hand.
 TEST(GainRegularisation, EffortTermIsTheWeightedSquaredGainsOverTheirBoxes) {
-  const Problem problem = load_problem(kShippedMinDrag);
-  const AircraftModel model = AircraftModel::from_problem(problem);
-  ScheduleOptions o = schedule_options_from_problem(problem);
-  o.gain_neighbourhood_weight = 0.0;
-  o.gain_effort_weight = 0.03;
-  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  const ShippedMinDragAt60 at(0.0, 0.03);
+  const auto& [problem, model, o, point] = at;
   DesignPoint candidate;
   candidate.gains = o.design.controller.gains;
   candidate.gains.Kp = 2.5;
@@ -71,12 +80,8 @@ TEST(GainRegularisation, EffortTermIsTheWeightedSquaredGainsOverTheirBoxes) {
 // cell away, and w * (floor - m) summed over the half-cell points otherwise, m from
 // evaluate_candidate at each point (four evaluations counted per call).
 TEST(GainRegularisation, NeighbourhoodTermIsTheMarginShortfallHalfACellAway) {
-  const Problem problem = load_problem(kShippedMinDrag);
-  const AircraftModel model = AircraftModel::from_problem(problem);
-  ScheduleOptions o = schedule_options_from_problem(problem);
-  o.gain_effort_weight = 0.0;
-  o.gain_neighbourhood_weight = 2.0;
-  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  const ShippedMinDragAt60 at(2.0, 0.0);
+  const auto& [problem, model, o, point] = at;
   DesignPoint weak;  // the one-degree-of-freedom PID's default gains: far below the floor
   weak.gains = o.design.controller.gains;
   int evaluations = 0;
@@ -143,12 +148,8 @@ TEST(GainRegularisation, MidpointDesignIsTheMeanOfEveryField) {
 // with the neighbour 55 m/s, 2000 m designed, the -V half-cell point (57.5 m/s) flies the mean
 // of the candidate and that design, the other three the candidate.
 TEST(GainRegularisation, TowardADesignedNeighbourTheMidpointFliesTheMeanDesign) {
-  const Problem problem = load_problem(kShippedMinDrag);
-  const AircraftModel model = AircraftModel::from_problem(problem);
-  ScheduleOptions o = schedule_options_from_problem(problem);
-  o.gain_effort_weight = 0.0;
-  o.gain_neighbourhood_weight = 1.0;
-  const OperatingPoint point = schedule_operating_point(o, 60.0, 2000.0);
+  const ShippedMinDragAt60 at(1.0, 0.0);
+  const auto& [problem, model, o, point] = at;
   DesignPoint weak;
   weak.gains = o.design.controller.gains;
   SchedulePoint neighbour;
