@@ -82,6 +82,7 @@ set(MORPHFQ_SOURCES
   src/control/design.cpp
   src/control/gains_at_bounds.cpp
   src/control/pareto.cpp
+  src/control/trim_reserve.cpp
   src/core/eigen_decomposition.cpp
   src/core/enum_names.cpp
   src/core/polynomial.cpp

@@ -28,6 +28,7 @@ set(MORPHFQ_TEST_SOURCES
   control/design_test.cpp
   control/gains_at_bounds_test.cpp
   control/pareto_test.cpp
+  control/trim_reserve_test.cpp
   core/polynomial_test.cpp
   fit/linear_least_squares_test.cpp
   fit/surface_fit_test.cpp
@@ -51,6 +52,7 @@ set(MORPHFQ_TEST_SOURCES
   robust/robust_samples_data_test.cpp
   robust/sensitivity_test.cpp
   robust/uncertainty_test.cpp
+  schedule/approach_schedule_test.cpp
   schedule/morphing_benefit_test.cpp
   schedule/drag_schedule_test.cpp
   schedule/gain_regularisation_test.cpp

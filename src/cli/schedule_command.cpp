@@ -28,6 +28,18 @@ namespace morphfq::cli {
 
 namespace {
 
+// The benefit plot's title: the problem, the points only morphing makes Level 1 (when any),
+// and the drag line, one per line.
+std::string benefit_title(const std::string& problem_name, const EnvelopeBenefit& grid) {
+  std::string title = problem_name + ": ";
+  if (grid.enabling_points > 0) {
+    title += "only the morphed aircraft meets every requirement at " +
+             std::to_string(grid.enabling_points) + " of " + std::to_string(grid.points.size()) +
+             " grid points\n";
+  }
+  return title + grid.note;
+}
+
 struct ScheduleCommand {
   CommonOptions common;
   std::optional<std::string> grid;
@@ -335,7 +347,7 @@ std::vector<std::string> write_schedule_plots(const CommonOptions& common, const
     const std::string data =
         write_plot_data(common, "benefit.dat", benefit_plot_data(benefit, result));
     add(write_plots(common,
-                    benefit_gnuplot_script(data, problem.name + ": " + benefit.grid.note, result),
+                    benefit_gnuplot_script(data, benefit_title(problem.name, benefit.grid), result),
                     "benefit", 1000, 600));
   }
   // A transition that could not start has no samples: nothing to plot.
@@ -409,8 +421,12 @@ int run(ScheduleCommand command) {
     print_json(report);
   } else if (!command.common.quiet) {
     print_text(result, options, problem, command.common.verbose, single);
-    std::cout << "Benefit at the grid points: " << benefit.grid.note << "\n"
-              << "Benefit at the verification points: " << benefit.verification.note << "\n";
+    for (const auto& [where, e] : {std::pair{"grid", &benefit.grid},
+                                   std::pair{"verification", &benefit.verification}}) {
+      std::cout << "Benefit at the " << where << " points: ";
+      if (!e->enabling_note.empty()) std::cout << e->enabling_note << "; ";
+      std::cout << e->note << "\n";
+    }
     if (!plot_note.empty()) std::cout << plot_note << "\n";
     for (const std::string& f : written) std::cout << "wrote " << f << "\n";
   }

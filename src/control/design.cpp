@@ -1,4 +1,5 @@
 #include "morphfq/control/design.hpp"
+#include "morphfq/control/trim_reserve.hpp"
 #include "morphfq/io/problem.hpp"
 
 #include <algorithm>
@@ -379,7 +380,8 @@ std::array<double, kMarginCount> constraint_margins(const CandidateEvaluation& e
   c[5] = o.require_loop_margins ? e.phase_margin_normalised : kMarginClamp;
   c[6] = e.decay_margin;
   for (int k = 0; k < kCommandMarginCount; ++k) c[kCommandMarginFirst + k] = e.command_margins[k];
-  c[kResponseMargin] = std::min(e.response_margin, e.sampled_loop_margin);
+  c[kResponseMargin] = std::min(
+      {e.response_margin, e.sampled_loop_margin, e.throttle_margin, e.elevator_margin});
   return c;
 }
 
@@ -510,6 +512,24 @@ void judge_sampled_loop(const OpenLoopResult& open, const DesignOptions& o, cons
   e.margin = std::min(e.margin, e.sampled_loop_margin);
 }
 
+// requirements.throttle_reserve and requirements.elevator_reserve_deg: the control travel the
+// trim leaves (control/trim_reserve.hpp), folded into the design margin.
+void judge_trim_reserves(const OpenLoopResult& open, const DesignOptions& o,
+                         CandidateEvaluation& e) {
+  const TrimLimits& limits = open.plant.limits;
+  if (const std::optional<double> reserve = o.requirements.throttle_reserve) {
+    e.throttle_margin = throttle_reserve_margin(e.throttle, limits, *reserve);
+    e.throttle_met = e.throttle_margin >= 0.0;
+    e.margin = std::min(e.margin, e.throttle_margin);
+  }
+  if (const std::optional<double> reserve = o.requirements.elevator_reserve_rad) {
+    e.elevator_margin =
+        elevator_reserve_margin(open.trim.trim.elevator_rad, limits, *reserve);
+    e.elevator_met = e.elevator_margin >= 0.0;
+    e.margin = std::min(e.margin, e.elevator_margin);
+  }
+}
+
 // The loop margins, normalised, and the design margin so far: the least of the flying-quality,
 // decay and (when required) loop margins.
 void judge_loop_margins(const ClosedLoopAnalysis& cl, const DesignOptions& o,
@@ -583,6 +603,7 @@ CandidateEvaluation evaluation_start(const OpenLoopResult& open, const Box& box,
   e.point = candidate;
   e.trim_failure = open.trim.failure;
   e.drag_N = open.trim.trim.drag_N;
+  if (open.trim.ok()) e.throttle = open.trim.trim.throttle;
   e.power_W = e.drag_N * open.point.speed_m_s / propulsive_efficiency(open.plant.propulsion);
   e.effort = candidate_effort(box, candidate);
   return e;
@@ -634,9 +655,11 @@ void judge_linear_model(const OpenLoopResult& open, const DesignOptions& o, cons
     e.margin = std::min(e.margin, e.response_margin);
   }
   if (e.stable) judge_sampled_loop(open, o, candidate.gains, cl.modes, e);
+  judge_trim_reserves(open, o, e);
   e.margin_floor_met = o.objective == DesignObjective::max_margin || e.margin >= o.required_margin;
   e.feasible = e.stable && e.level1 && e.loop_margins_met && e.margin_floor_met &&
-               e.command_response_met && e.response_met && e.sampled_loop_met;
+               e.command_response_met && e.response_met && e.sampled_loop_met && e.throttle_met &&
+               e.elevator_met;
   e.objective = o.objective == DesignObjective::max_margin ? e.margin : objective_value(e, o);
   e.penalised = penalised_value(e, o, box, weight_N) + extra;
   if (!std::isfinite(e.penalised)) e.penalised = kTrimTier + kMarginClamp;
@@ -1115,6 +1138,29 @@ FailureExplanation failed_sampled_loop(const DesignResult& r, const DesignOption
              e.sampled_loop_margin)};
 }
 
+FailureExplanation failed_throttle_reserve(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.throttle_met) return std::nullopt;
+  const double reserve = o.requirements.throttle_reserve.value_or(0.0);
+  return std::pair<std::string, std::string>{
+      "throttle_reserve",
+      format("the trim throttle leaves %.3g of its range free on each side (requirements."
+             "throttle_reserve: thrust to take off and to add); best trim throttle %.4g "
+             "(margin %.4g)",
+             reserve, e.throttle, e.throttle_margin)};
+}
+
+FailureExplanation failed_elevator_reserve(const DesignResult& r, const DesignOptions& o) {
+  const CandidateEvaluation& e = r.evaluation;
+  if (e.elevator_met) return std::nullopt;
+  return std::pair<std::string, std::string>{
+      "elevator_reserve",
+      format("the trim elevator leaves %.3g deg of its travel for the commands (requirements."
+             "elevator_reserve_deg); best trim elevator %.4g deg (margin %.4g)",
+             rad_to_deg(o.requirements.elevator_reserve_rad.value_or(0.0)),
+             rad_to_deg(r.open_loop.trim.trim.elevator_rad), e.elevator_margin)};
+}
+
 FailureExplanation failed_loop_margins(const DesignResult& r, const DesignOptions& o) {
   const CandidateEvaluation& e = r.evaluation;
   if (e.loop_margins_met) return std::nullopt;
@@ -1137,9 +1183,11 @@ FailureExplanation failed_margin_floor(const DesignResult& r, const DesignOption
 }
 
 // The requirements in the order the constraints are ranked: the first one failed is reported.
-constexpr std::array<FailureCheck, 8> kFailureChecks = {
-    failed_trim,         failed_stability,    failed_level1,       failed_command_response,
-    failed_response,     failed_sampled_loop, failed_loop_margins, failed_margin_floor};
+constexpr std::array<FailureCheck, 10> kFailureChecks = {
+    failed_trim,         failed_stability,        failed_level1,
+    failed_command_response, failed_response,     failed_sampled_loop,
+    failed_throttle_reserve, failed_elevator_reserve, failed_loop_margins,
+    failed_margin_floor};
 
 void explain_failure(DesignResult& r, const DesignOptions& o) {
   for (const FailureCheck check : kFailureChecks) {
@@ -1188,7 +1236,15 @@ std::string limiting_name(const CandidateEvaluation& e, const ClosedLoopResult& 
     smallest = e.pole_margin;
     name = "closed_loop_poles";
   }
-  if (e.sampled_loop_margin < smallest) name = "sampled_loop";
+  if (e.sampled_loop_margin < smallest) {
+    smallest = e.sampled_loop_margin;
+    name = "sampled_loop";
+  }
+  if (e.throttle_margin < smallest) {
+    smallest = e.throttle_margin;
+    name = "throttle_reserve";
+  }
+  if (e.elevator_margin < smallest) name = "elevator_reserve";
   return name;
 }
 
@@ -1221,6 +1277,37 @@ DesignOptions design_options_from_problem(const Problem& problem) {
   o.sample_time_s = problem.simulation.sample_time_s;
   return o;
 }
+
+namespace {
+
+// requirements.throttle_reserve and requirements.sampled_loop_tolerance (with the sample time it
+// needs).
+void validate_sampled_loop_and_throttle(const DesignOptions& o) {
+  const auto fail = [](const std::string& field, double value, const std::string& rule) {
+    throw InputError(field + ": " + rule + "; got " + format("%.6g", value));
+  };
+  if (const std::optional<double> reserve = o.requirements.throttle_reserve) {
+    if (!(*reserve > 0.0 && *reserve < 0.5)) {
+      fail("requirements.throttle_reserve", *reserve, "must lie in (0, 0.5)");
+    }
+  }
+  if (const std::optional<double> reserve = o.requirements.elevator_reserve_rad) {
+    if (!(*reserve > 0.0 && *reserve < deg_to_rad(60.0))) {
+      fail("requirements.elevator_reserve_deg", rad_to_deg(*reserve), "must lie in (0, 60)");
+    }
+  }
+  if (const std::optional<double> tolerance = o.requirements.sampled_loop_tolerance) {
+    if (!(*tolerance > 0.0 && *tolerance < 1.0)) {
+      fail("requirements.sampled_loop_tolerance", *tolerance, "must lie in (0, 1)");
+    }
+    if (!(o.sample_time_s > 0.0) || !std::isfinite(o.sample_time_s)) {
+      fail("simulation.sample_time_s", o.sample_time_s,
+           "must be a finite number > 0 (requirements.sampled_loop_tolerance samples the loop)");
+    }
+  }
+}
+
+}  // namespace
 
 void validate(const DesignOptions& o) {
   validate(o.requirements.closed_loop_poles);
@@ -1286,15 +1373,7 @@ void validate(const DesignOptions& o) {
   if (!(o.min_phase_margin_deg > 0.0 && o.min_phase_margin_deg <= 180.0)) {
     fail("design.min_phase_margin_deg", o.min_phase_margin_deg, "must lie in (0, 180]");
   }
-  if (const std::optional<double> tolerance = o.requirements.sampled_loop_tolerance) {
-    if (!(*tolerance > 0.0 && *tolerance < 1.0)) {
-      fail("requirements.sampled_loop_tolerance", *tolerance, "must lie in (0, 1)");
-    }
-    if (!(o.sample_time_s > 0.0) || !std::isfinite(o.sample_time_s)) {
-      fail("simulation.sample_time_s", o.sample_time_s,
-           "must be a finite number > 0 (requirements.sampled_loop_tolerance samples the loop)");
-    }
-  }
+  validate_sampled_loop_and_throttle(o);
   if (!(o.anchor_weight >= 0.0) || !std::isfinite(o.anchor_weight)) {
     fail("design.anchor_weight", o.anchor_weight, "must be a finite number >= 0");
   }

@@ -518,7 +518,8 @@ void read_requirements(const Section& top, RequirementsSpec& r) {
   const auto s = top.section(
       "requirements", {"category", "class", "command_response", "closed_loop_poles", "bandwidth",
                        "equivalent_system", "equivalent_system_band_rad_s",
-                       "sampled_loop_tolerance"});
+                       "sampled_loop_tolerance", "throttle_reserve",
+                       "elevator_reserve_deg"});
   if (!s) return;
   s->enumeration("category", r.category, kFlightCategoryNames);
   s->enumeration("class", r.aircraft_class, kAircraftClassNames);
@@ -527,6 +528,15 @@ void read_requirements(const Section& top, RequirementsSpec& r) {
   double sampled_loop_tolerance = 0.0;
   if (s->number("sampled_loop_tolerance", sampled_loop_tolerance, Range{0.0, 1.0, true, true})) {
     r.sampled_loop_tolerance = sampled_loop_tolerance;
+  }
+  double throttle_reserve = 0.0;
+  if (s->number("throttle_reserve", throttle_reserve, Range{0.0, 0.5, true, true})) {
+    r.throttle_reserve = throttle_reserve;
+  }
+  double elevator_reserve = 0.0;
+  if (s->number("elevator_reserve_deg", elevator_reserve, Range{0.0, 60.0, true, true},
+                kRadPerDeg)) {
+    r.elevator_reserve_rad = elevator_reserve;
   }
   if (const auto entry = s->find("equivalent_system_band_rad_s")) {
     std::tie(r.equivalent_system_band_lower_rad_s, r.equivalent_system_band_upper_rad_s) =

@@ -27,7 +27,9 @@ std::array<bool, kRequirementCount> required_requirements(const DesignOptions& o
           tracks && c.steady_state_error_pct.has_value(),
           options.requirements.bandwidth,
           options.requirements.closed_loop_poles.required,
-          options.requirements.sampled_loop_tolerance.has_value()};
+          options.requirements.sampled_loop_tolerance.has_value(),
+          options.requirements.throttle_reserve.has_value(),
+          options.requirements.elevator_reserve_rad.has_value()};
 }
 
 std::array<double, kRequirementCount> requirement_margins(const CandidateEvaluation& e) {
@@ -46,6 +48,8 @@ std::array<double, kRequirementCount> requirement_margins(const CandidateEvaluat
   m[11] = e.bandwidth_margin;
   m[12] = e.pole_margin;
   m[13] = e.sampled_loop_margin;
+  m[14] = e.throttle_margin;
+  m[15] = e.elevator_margin;
   return m;
 }
 

@@ -69,6 +69,7 @@ EnvelopeBenefit summarise_benefit(std::vector<MorphingBenefit> points) {
   EnvelopeBenefit e;
   e.points = std::move(points);
   for (const MorphingBenefit& b : e.points) {
+    if (b.morphed_level1 && !b.unmorphed_level1) ++e.enabling_points;
     if (!b.comparable) continue;
     ++e.comparable_points;
     e.mean_drag_saving_pct += b.drag_saving_pct;
@@ -86,6 +87,14 @@ EnvelopeBenefit summarise_benefit(std::vector<MorphingBenefit> points) {
     std::snprintf(line, sizeof line, "no points to compare (no schedule to fly there)");
   } else if (e.comparable_points == 0) {
     std::snprintf(line, sizeof line, "no point trims both morphed and unmorphed: no comparison");
+  } else if (!e.morphing_helps && e.mean_drag_saving_pct < -kNoBenefitPct) {
+    // The scheduled shape is never the least-drag one: it is scheduled for something else
+    // (the margin, the throttle reserve).
+    std::snprintf(line, sizeof line,
+                  "morphing saves no drag here (largest saving %.2f %%): the scheduled shape "
+                  "costs %.2f %% drag and %.2f %% power on average over %d points",
+                  e.max_drag_saving_pct, -e.mean_drag_saving_pct, -e.mean_power_saving_pct,
+                  e.comparable_points);
   } else if (!e.morphing_helps) {
     std::snprintf(line, sizeof line,
                   "morphing does not pay in drag here: lambda = rho = 0 is (near) optimal at all "
@@ -115,6 +124,14 @@ EnvelopeBenefit summarise_benefit(std::vector<MorphingBenefit> points) {
                   e.mean_power_saving_pct, d, e.max_power_saving_pct, e.comparable_points);
   }
   e.note = line;
+  if (e.enabling_points > 0) {
+    // Where only the morphed aircraft meets the requirements, its drag is the price of that.
+    std::snprintf(line, sizeof line,
+                  "morphing is what meets every requirement at %d of %d points (the unmorphed "
+                  "aircraft, with its own gains, misses one there or does not trim)",
+                  e.enabling_points, static_cast<int>(e.points.size()));
+    e.enabling_note = line;
+  }
   return e;
 }
 

@@ -57,6 +57,7 @@ json point_json(const MorphingBenefit& b) {
           {"throttle", figure(m, b.morphed.throttle)},
           {"unmorphed_throttle", figure(u, b.unmorphed.throttle)},
           {"unmorphed_level1", b.unmorphed_level1},
+          {"morphed_level1", b.morphed_level1},
           {"unmorphed_margin", figure(u, b.unmorphed_margin)}};
 }
 
@@ -64,12 +65,14 @@ json envelope_json(const EnvelopeBenefit& e) {
   json points = json::array();
   for (const MorphingBenefit& b : e.points) points.push_back(point_json(b));
   return {{"comparable_points", e.comparable_points},
+          {"enabling_points", e.enabling_points},
           {"mean_drag_saving_pct", e.mean_drag_saving_pct},
           {"max_drag_saving_pct", e.max_drag_saving_pct},
           {"mean_power_saving_pct", e.mean_power_saving_pct},
           {"max_power_saving_pct", e.max_power_saving_pct},
           {"morphing_helps", e.morphing_helps},
           {"note", e.note},
+          {"enabling_note", e.enabling_note},
           {"points", points}};
 }
 
@@ -88,9 +91,11 @@ ScheduleBenefit schedule_benefit(const AircraftModel& model, const ScheduleOptio
   std::vector<MorphingBenefit> grid, verification;
   for (const SchedulePoint& p : result.points) {
     grid.push_back(benefit_at(model, options, p.speed_m_s, p.altitude_m, p.design, bo));
+    grid.back().morphed_level1 = p.feasible;
   }
   for (const VerificationPoint& p : result.verification.points) {
     verification.push_back(benefit_at(model, options, p.speed_m_s, p.altitude_m, p.scheduled, bo));
+    verification.back().morphed_level1 = p.feasible;
   }
   return {summarise_benefit(std::move(grid)), summarise_benefit(std::move(verification))};
 }
@@ -134,7 +139,13 @@ std::string benefit_plot_data(const ScheduleBenefit& benefit, const ScheduleResu
 std::string benefit_gnuplot_script(const std::string& data_path, const std::string& title,
                                    const ScheduleResult& result) {
   std::ostringstream s;
-  s << "set title \"" << gnuplot_escape(title) << "\"\nset grid\nset key outside right top\n"
+  // Each line of the title escaped, joined by gnuplot's "\n".
+  std::string lines;
+  std::istringstream in(title);
+  for (std::string line; std::getline(in, line);) {
+    lines += (lines.empty() ? "" : "\\n") + gnuplot_escape(line);
+  }
+  s << "set title \"" << lines << "\"\nset grid\nset key outside right top\n"
     << "set xlabel 'speed V (m/s)'\nset ylabel 'trim drag saving over the unmorphed aircraft (%)'\n"
     << "plot ";
   for (std::size_t h = 0; h < result.altitudes_m.size(); ++h) {

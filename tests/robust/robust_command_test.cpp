@@ -147,7 +147,7 @@ TEST(RobustCommand, OutWritesTheSamplesBehindTheHistogramsAndTheScatter) {
     std::vector<double> v;
     // std::stod, not operator>>: an untrimmed sample's margins are "NaN".
     for (std::string x; fields >> x;) v.push_back(std::stod(x));
-    ASSERT_EQ(v.size(), 4u + 14u + 2u) << line;  // 14 requirements (sampled_loop the last)
+    ASSERT_EQ(v.size(), 4u + 16u + 2u) << line;  // 16 requirements (elevator_reserve the last)
     EXPECT_EQ(v[0], static_cast<double>(rows.size()));
     EXPECT_EQ(v[1] == 1.0, v[2] == 1.0) << line;
     passed += v[2] == 1.0;

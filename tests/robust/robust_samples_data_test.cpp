@@ -41,7 +41,8 @@ struct SamplesFixture {
     trimmed.margin = 0.25;
     for (double& m : trimmed.quality_margins) m = 0.25;
     trimmed.decay_margin = trimmed.gain_margin_normalised = trimmed.phase_margin_normalised =
-        trimmed.bandwidth_margin = trimmed.pole_margin = trimmed.sampled_loop_margin = 0.25;
+        trimmed.bandwidth_margin = trimmed.pole_margin = trimmed.sampled_loop_margin =
+            trimmed.throttle_margin = trimmed.elevator_margin = 0.25;
     for (double& m : trimmed.command_margins) m = 0.25;
     CandidateEvaluation untrimmed;
     untrimmed.trimmed = false;

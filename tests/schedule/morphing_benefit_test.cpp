@@ -128,6 +128,33 @@ TEST(MorphingBenefit, EnvelopeSummaryAveragesComparablePointsOnly) {
       << cost.note;
 }
 
+// Morphing as the airbrake of a steep approach: the scheduled shape costs drag everywhere, and
+// at two of three points only the morphed aircraft meets the requirements (one where the
+// unmorphed one misses them, one where it does not trim at all). The summary says both, and
+// does not call lambda = rho = 0 optimal.
+TEST(MorphingBenefit, EnvelopeSummaryCountsThePointsOnlyTheMorphedAircraftMeets) {
+  std::vector<MorphingBenefit> points(3);
+  for (MorphingBenefit& b : points) b.morphed_level1 = true;
+  points[0].comparable = true;  // the unmorphed meets them too, with less drag
+  points[0].unmorphed_level1 = true;
+  points[0].drag_saving_pct = points[0].power_saving_pct = -2.0;
+  points[1].comparable = true;  // it trims, but misses a requirement
+  points[1].drag_saving_pct = points[1].power_saving_pct = -10.0;
+  points[2].comparable = false;  // it does not trim
+  const EnvelopeBenefit e = summarise_benefit(points);
+  EXPECT_EQ(e.enabling_points, 2);
+  EXPECT_FALSE(e.morphing_helps);
+  EXPECT_DOUBLE_EQ(e.mean_drag_saving_pct, -6.0);
+  EXPECT_EQ(e.enabling_note.rfind("morphing is what meets every requirement at 2 of 3 points", 0),
+            0u)
+      << e.enabling_note;
+  EXPECT_TRUE(summarise_benefit(std::vector<MorphingBenefit>(2)).enabling_note.empty());
+  EXPECT_NE(e.note.find("costs 6.00 % drag and 6.00 % power on average over 2 points"),
+            std::string::npos)
+      << e.note;
+  EXPECT_EQ(e.note.find("optimal"), std::string::npos) << e.note;
+}
+
 // Over a small envelope: one benefit per grid and verification point, each the saving of the
 // scheduled shape recomputed here from two independent trims.
 TEST(ScheduleBenefit, EveryPointComparesTheScheduledShapeWithTheUnmorphedOne) {

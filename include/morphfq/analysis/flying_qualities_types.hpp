@@ -78,6 +78,19 @@ struct RequirementsSpec {
   /// margin, and the validation's sampled-loop tolerance). Unset: not required, and the
   /// validation keeps its default 0.05.
   std::optional<double> sampled_loop_tolerance;
+  /// requirements.throttle_reserve, in (0, 0.5): the trim throttle must leave at least this
+  /// fraction of the throttle range free on each side (throttle_min + r (max - min) <= dt <=
+  /// throttle_max - r (max - min)), so that the auto-throttle (or the pilot) can still take
+  /// thrust off and add it. Margin (min(dt - min, max - dt) - r (max - min)) / (r (max - min)),
+  /// a design constraint whose margin joins the design margin. No standard gives the value: it
+  /// is the designer's (docs/trim-reserves.md). Unset: not required.
+  std::optional<double> throttle_reserve;
+  /// requirements.elevator_reserve_deg, in (0, 60) deg (held in rad): the trim elevator must
+  /// leave at least this much of its travel (|de| <= limit - r), for the attitude loop's
+  /// commands. Margin (limit - |de| - r) / r, a design constraint like throttle_reserve. The
+  /// value is the designer's (e.g. the peak elevator per degree of command times the largest
+  /// command). Unset: not required.
+  std::optional<double> elevator_reserve_rad;
 };
 
 }  // namespace morphfq

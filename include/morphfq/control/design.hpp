@@ -156,6 +156,15 @@ struct CandidateEvaluation {
   /// sample_time_s, in [-10, 1]; +10 when not required.
   double sampled_loop_margin = 10.0;
   bool sampled_loop_met = true;  ///< sampled_loop_margin >= 0 (true when not required)
+  /// requirements.throttle_reserve: the trim throttle's margin (RequirementsSpec), clamped to
+  /// [-10, 10]; +10 when not required.
+  double throttle_margin = 10.0;
+  bool throttle_met = true;  ///< throttle_margin >= 0 (true when not required)
+  double throttle = NAN;     ///< the trim throttle, [0, 1] (NaN when not trimmed)
+  /// requirements.elevator_reserve_deg: the trim elevator's margin (RequirementsSpec), clamped
+  /// to [-10, 10]; +10 when not required.
+  double elevator_margin = 10.0;
+  bool elevator_met = true;  ///< elevator_margin >= 0 (true when not required)
   double margin = -10.0;     ///< the design margin (see DesignOptions)
   double effort = 0.0;       ///< sum (K/K_upper)^2 over the designed gains
   double objective = 0.0;    ///< margin, drag_N, power_W or effort, by the objective

@@ -8,10 +8,10 @@
 
 namespace morphfq {
 
-inline constexpr int kRequirementCount = 14;
+inline constexpr int kRequirementCount = 16;
 /// FQ checks (FlyingQualities order), the closed-loop decay rate, the loop margins, the
 /// command-response figures (command_response_margins order), the bandwidth, the
-/// closed-loop poles and the sampled loop.
+/// closed-loop poles, the sampled loop and the trim's throttle and elevator reserves.
 inline constexpr std::array<std::string_view, kRequirementCount> kRequirementNames = {
     "phugoid_damping",
     "short_period_damping",
@@ -26,7 +26,9 @@ inline constexpr std::array<std::string_view, kRequirementCount> kRequirementNam
     "steady_state_error",
     "bandwidth",
     "closed_loop_poles",
-    "sampled_loop"};
+    "sampled_loop",
+    "throttle_reserve",
+    "elevator_reserve"};
 /// Where the command-response figures start in kRequirementNames.
 inline constexpr int kCommandRequirementFirst = 7;
 
@@ -34,7 +36,8 @@ inline constexpr int kCommandRequirementFirst = 7;
 /// categories A and C (MIL-F-8785C sets none for B), the loop margins when
 /// require_loop_margins, each command-response figure given in requirements.command_response
 /// (pitch_attitude_pid: the law with a theta_ref), requirements.bandwidth,
-/// requirements.closed_loop_poles and requirements.sampled_loop_tolerance when given.
+/// requirements.closed_loop_poles, requirements.sampled_loop_tolerance,
+/// requirements.throttle_reserve and requirements.elevator_reserve_deg when given.
 std::array<bool, kRequirementCount> required_requirements(const DesignOptions& options);
 
 /// The normalised margins (>= 0: met) in kRequirementNames order, as design.hpp defines them

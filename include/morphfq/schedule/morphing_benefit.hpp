@@ -18,6 +18,9 @@ struct MorphingBenefit {
   /// The unmorphed aircraft's own gain design (fix_morphing at 0, 0): is it Level 1 there?
   bool unmorphed_level1 = false;
   double unmorphed_margin = 0.0;
+  /// Whether the scheduled (morphed) aircraft meets every requirement there (the caller's
+  /// verdict: the grid design's or the verification's `feasible`).
+  bool morphed_level1 = false;
   /// 100 (unmorphed - morphed) / unmorphed for drag and power; 100 (morphed - unmorphed) /
   /// unmorphed for L/D. Zero when either does not trim (then `comparable` is false).
   double drag_saving_pct = 0.0, power_saving_pct = 0.0, lift_to_drag_gain_pct = 0.0;
@@ -44,12 +47,18 @@ MorphingBenefit morphing_benefit(const AircraftModel& model, const OperatingPoin
 struct EnvelopeBenefit {
   std::vector<MorphingBenefit> points;
   int comparable_points = 0;
+  /// Points where the morphed aircraft meets every requirement and the unmorphed one, with
+  /// its own gains, does not (or does not trim): there morphing is what makes the design.
+  int enabling_points = 0;
   double mean_drag_saving_pct = 0.0, max_drag_saving_pct = 0.0;
   double mean_power_saving_pct = 0.0, max_power_saving_pct = 0.0;
   /// False when no comparable point saves more than 0.05 % drag: lambda = rho = 0 is (near)
   /// optimal everywhere and morphing does not pay in drag over this envelope.
   bool morphing_helps = false;
-  std::string note;  ///< one line for the summary
+  std::string note;  ///< one line for the summary: the drag and power
+  /// With enabling_points > 0, one more line: at how many points only morphing meets the
+  /// requirements (else empty).
+  std::string enabling_note;
 };
 
 EnvelopeBenefit summarise_benefit(std::vector<MorphingBenefit> points);
