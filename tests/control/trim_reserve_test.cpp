@@ -10,6 +10,7 @@
 
 #include "morphfq/analysis/open_loop.hpp"
 #include "morphfq/control/design.hpp"
+#include "morphfq/control/trim_reserve.hpp"
 #include "morphfq/core/error.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/io/problem.hpp"
@@ -36,6 +37,20 @@ DesignOptions with_reserve(double reserve) {
   DesignOptions o = approach().options;
   o.requirements.throttle_reserve = reserve;
   return o;
+}
+
+// The two margins on numbers worked by hand: both ends of the throttle, both signs of the
+// elevator, and the clamp.
+TEST(TrimReserve, MarginsByHand) {
+  const TrimLimits limits;  // throttle [0, 1], elevator +-25 deg
+  EXPECT_NEAR(throttle_reserve_margin(0.15, limits, 0.05), (0.15 - 0.05) / 0.05, 1e-12);
+  EXPECT_NEAR(throttle_reserve_margin(0.97, limits, 0.05), (0.03 - 0.05) / 0.05, 1e-12);
+  EXPECT_NEAR(throttle_reserve_margin(0.5, limits, 0.25), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(throttle_reserve_margin(0.5, limits, 0.01), 10.0);  // 49 clamped
+  EXPECT_DOUBLE_EQ(throttle_reserve_margin(std::nan(""), limits, 0.05), -10.0);
+  EXPECT_NEAR(elevator_reserve_margin(deg_to_rad(-20.0), limits, deg_to_rad(4.0)), 0.25, 1e-12);
+  EXPECT_NEAR(elevator_reserve_margin(deg_to_rad(20.0), limits, deg_to_rad(4.0)), 0.25, 1e-12);
+  EXPECT_NEAR(elevator_reserve_margin(deg_to_rad(24.0), limits, deg_to_rad(4.0)), -0.75, 1e-12);
 }
 
 // The margin from the trim by hand: the throttle from the force balance along the flight path
