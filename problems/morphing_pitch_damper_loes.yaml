@@ -61,3 +61,7 @@ design:
   local: LN_COBYLA
   max_evaluations: 4000
   seed: 1
+envelope:               # morphfq schedule: where a pitch damper can be Level 1 (problems/README.md)
+  speed_range_m_s: [60.0, 80.0]   # below 60 m/s no Kq holds the phugoid's damping 0.04
+  altitude_range_m: [0.0, 2000.0] # at 60 m/s, 3000 m neither
+  schedule: bilinear

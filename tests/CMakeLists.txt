@@ -54,6 +54,7 @@ set(MORPHFQ_TEST_SOURCES
   robust/uncertainty_test.cpp
   schedule/approach_schedule_test.cpp
   schedule/morphing_benefit_test.cpp
+  schedule/pitch_damper_schedule_test.cpp
   schedule/drag_schedule_test.cpp
   schedule/gain_regularisation_test.cpp
   schedule/schedule_test.cpp

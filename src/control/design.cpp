@@ -1394,6 +1394,12 @@ CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignO
 
 CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignOptions& options,
                                        const OperatingPoint& point, const DesignPoint& candidate,
+                                       std::optional<LoesParameters>* loes_warm) {
+  return evaluate(model, options, make_box(options, point), point, candidate, nullptr, loes_warm);
+}
+
+CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignOptions& options,
+                                       const OperatingPoint& point, const DesignPoint& candidate,
                                        const CandidateWarmStart& warm) {
   return evaluate(model, options, make_box(options, point), point, candidate, nullptr, nullptr,
                   &warm);

@@ -6,6 +6,8 @@
 #include <optional>
 #include <utility>
 
+#include "morphfq/analysis/loes.hpp"
+
 namespace morphfq {
 
 std::vector<OperatingPoint> half_cell_points(const ScheduleOptions& o, double speed_m_s,
@@ -52,6 +54,9 @@ std::function<double(const DesignPoint&)> gain_stage_penalty(
     OperatingPoint point;
     DesignOptions options;
     std::optional<DesignPoint> across;
+    // The LOES fit of the last candidate judged here (requirements.equivalent_system): the
+    // next one's start, as in the design search.
+    std::optional<LoesParameters> loes;
   };
   std::vector<Neighbour> neighbours;
   if (o.gain_neighbourhood_weight > 0.0) {
@@ -68,7 +73,7 @@ std::function<double(const DesignPoint&)> gain_stage_penalty(
           across = n->design;
         }
       }
-      neighbours.push_back({p, std::move(d), across});
+      neighbours.push_back({p, std::move(d), across, std::nullopt});
     }
   }
   std::vector<std::pair<GainInfo, double>> effort;  // feedback gain, its |bound| scale
@@ -85,11 +90,11 @@ std::function<double(const DesignPoint&)> gain_stage_penalty(
   const double floor = o.design.required_margin + o.envelope.margin_reserve;
   const double w_n = o.gain_neighbourhood_weight, w_e = o.gain_effort_weight;
   return [&model, neighbours = std::move(neighbours), effort = std::move(effort), floor, w_n, w_e,
-          evaluations](const DesignPoint& candidate) {
+          evaluations](const DesignPoint& candidate) mutable {
     double penalty = 0.0;
-    for (const Neighbour& n : neighbours) {
+    for (Neighbour& n : neighbours) {
       const DesignPoint flown = n.across ? midpoint_design(candidate, *n.across) : candidate;
-      const CandidateEvaluation e = evaluate_candidate(model, n.options, n.point, flown);
+      const CandidateEvaluation e = evaluate_candidate(model, n.options, n.point, flown, &n.loes);
       if (evaluations) ++*evaluations;
       if (e.trimmed) penalty += w_n * std::max(0.0, floor - e.margin);
     }

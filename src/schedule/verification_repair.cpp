@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
+
+#include "morphfq/analysis/loes.hpp"
 
 namespace morphfq {
 
@@ -39,6 +42,7 @@ std::function<double(const DesignPoint&)> repair_penalty(
     DesignOptions options;
     DesignPoint flown;
     double weight = 0.0;
+    std::optional<LoesParameters> loes;  // the last candidate's fit here: the next one's start
   };
   const EnvelopeSpec& e = o.envelope;
   const int r = o.verification_refinement;
@@ -70,18 +74,20 @@ std::function<double(const DesignPoint&)> repair_penalty(
   own.anchor.reset();
   own.anchor_weight = 0.0;
   return [&model, &own_model, own = std::move(own), own_point, neighbours = std::move(neighbours),
-          gains = std::move(gains), current, floor, evaluations](const DesignPoint& candidate) {
+          gains = std::move(gains), current, floor, evaluations,
+          own_loes = std::optional<LoesParameters>{}](const DesignPoint& candidate) mutable {
     double shortfall = 0.0;
-    const CandidateEvaluation self = evaluate_candidate(own_model, own, own_point, candidate);
+    const CandidateEvaluation self =
+        evaluate_candidate(own_model, own, own_point, candidate, &own_loes);
     if (self.trimmed) shortfall += std::max(0.0, floor - self.margin);
-    for (const Neighbour& n : neighbours) {
+    for (Neighbour& n : neighbours) {
       // Bilinear in the corner values: the schedule moves by weight * (K - K_current).
       DesignPoint flown = n.flown;
       for (const std::string& g : gains) {
         scheduled_value(flown, g) +=
             n.weight * (scheduled_value(candidate, g) - scheduled_value(current, g));
       }
-      const CandidateEvaluation c = evaluate_candidate(model, n.options, n.point, flown);
+      const CandidateEvaluation c = evaluate_candidate(model, n.options, n.point, flown, &n.loes);
       if (c.trimmed) shortfall += std::max(0.0, floor - c.margin);
     }
     if (evaluations) *evaluations += 1 + static_cast<int>(neighbours.size());

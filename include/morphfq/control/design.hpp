@@ -198,6 +198,16 @@ DesignOptions scenario_options(const DesignOptions& options);
 CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignOptions& options,
                                        const OperatingPoint& point, const DesignPoint& candidate);
 
+struct LoesParameters;
+/// evaluate_candidate with the equivalent-system fit (requirements.equivalent_system)
+/// warm-started as the design search warm-starts it between its candidates: `*loes_warm` (a
+/// nearby candidate's LOES; empty: the multi-start fit) starts this candidate's fit and is
+/// replaced by its result. For a penalty that judges the same neighbour point candidate after
+/// candidate (the schedule's gains stage and repair). Not read without the requirement.
+CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignOptions& options,
+                                       const OperatingPoint& point, const DesignPoint& candidate,
+                                       std::optional<LoesParameters>* loes_warm);
+
 /// Warm starts for evaluating many small perturbations of one candidate (robust Monte
 /// Carlo): the closed-loop poles' root iteration from the nominal poles, with a cold
 /// fallback; the figures are the same to round-off.
