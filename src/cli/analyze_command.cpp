@@ -11,6 +11,7 @@
 #include "morphfq/analysis/closed_loop.hpp"
 #include "morphfq/analysis/open_loop.hpp"
 #include "morphfq/analysis/routh_hurwitz.hpp"
+#include "morphfq/control/trim_reserve.hpp"
 #include "morphfq/core/error.hpp"
 #include "morphfq/core/units.hpp"
 #include "morphfq/io/problem.hpp"
@@ -46,6 +47,25 @@ std::string mode_row_value(const Mode& m, double value) {
   return m.found ? format("%.4g", value) : "-";
 }
 
+// The trim reserves the problem requires, judged on the open-loop trim (the design's margins
+// for them are the same: they depend on the trim alone).
+void print_trim_reserves(const Trim& t, const TrimLimits& limits, const RequirementsSpec& q) {
+  const auto verdict = [](double margin) { return margin >= 0.0 ? "met" : "NOT met"; };
+  if (q.throttle_reserve) {
+    const double m = throttle_reserve_margin(t.throttle, limits, *q.throttle_reserve);
+    std::cout << format("Throttle reserve %.3g each side (requirements.throttle_reserve): trim "
+                        "throttle %.4f, margin %+.3f, %s\n",
+                        *q.throttle_reserve, t.throttle, m, verdict(m));
+  }
+  if (q.elevator_reserve_rad) {
+    const double m = elevator_reserve_margin(t.elevator_rad, limits, *q.elevator_reserve_rad);
+    std::cout << format("Elevator reserve %.3g deg (requirements.elevator_reserve_deg): trim "
+                        "elevator %.2f deg of +-%.0f, margin %+.3f, %s\n",
+                        rad_to_deg(*q.elevator_reserve_rad), rad_to_deg(t.elevator_rad),
+                        rad_to_deg(limits.elevator_limit_rad), m, verdict(m));
+  }
+}
+
 void print_human(const OpenLoopResult& r, const Problem& problem, bool verbose) {
   const auto& p = r.point;
   std::cout << format(
@@ -63,6 +83,7 @@ void print_human(const OpenLoopResult& r, const Problem& problem, bool verbose) 
   trim.add_row({"CD", format("%.5f", t.CD), "-"});
   trim.add_row({"residual", format("%.2e", t.residual_norm), "N"});
   trim.print(std::cout);
+  print_trim_reserves(t, r.plant.limits, problem.requirements);
   std::cout << "\n";
   print_matrix("A", r.model.A, {"V", "alpha", "q", "theta"}, {"V", "alpha", "q", "theta"});
   std::cout << "\n";

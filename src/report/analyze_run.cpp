@@ -48,6 +48,7 @@ void add_closed_loop(nlohmann::json& report, const OpenLoopResult& open, const P
 nlohmann::json analyze_run_json(const OpenLoopResult& open, const Problem& problem) {
   nlohmann::json report = open_loop_json(open);
   if (open.ok()) {
+    add_trim_reserves_json(report, open.trim.trim, open.plant.limits, problem.requirements);
     add_closed_loop(report, open, problem);
     // The closed loop with the problem's gains, for the pilot's input.
     report["equivalent_system"] = closed_loop_equivalent_system_json(

@@ -276,16 +276,9 @@ json design_json(const DesignResult& r, const DesignOptions& options) {
                                        {"sample_time_s", options.sample_time_s},
                                        {"margin", number(r.evaluation.sampled_loop_margin)}};
   }
-  if (options.requirements.throttle_reserve && r.open_loop.ok()) {
-    out["throttle_reserve_requirement"] = {{"reserve", *options.requirements.throttle_reserve},
-                                           {"throttle", number(r.evaluation.throttle)},
-                                           {"margin", number(r.evaluation.throttle_margin)}};
-  }
-  if (options.requirements.elevator_reserve_rad && r.open_loop.ok()) {
-    out["elevator_reserve_requirement"] = {
-        {"reserve_deg", rad_to_deg(*options.requirements.elevator_reserve_rad)},
-        {"elevator_deg", rad_to_deg(r.open_loop.trim.trim.elevator_rad)},
-        {"margin", number(r.evaluation.elevator_margin)}};
+  if (r.open_loop.ok()) {
+    add_trim_reserves_json(out, r.open_loop.trim.trim, r.open_loop.plant.limits,
+                           options.requirements);
   }
   if (!r.feasible) {
     out["failed_requirement"] = r.failed_requirement;

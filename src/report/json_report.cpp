@@ -7,6 +7,7 @@
 
 #include "core/json_number.hpp"
 #include "morphfq/analysis/routh_hurwitz.hpp"
+#include "morphfq/control/trim_reserve.hpp"
 #include "morphfq/core/units.hpp"
 
 namespace morphfq {
@@ -286,6 +287,22 @@ void add_response_analysis_json(json& report, const AircraftLinearModel& aircraf
   if (controller.structure == ControllerStructure::pitch_damper) {
     const DropbackOptions options;
     report["dropback"] = dropback_json(gibson_dropback(path, options), options);
+  }
+}
+
+void add_trim_reserves_json(json& report, const Trim& trim, const TrimLimits& limits,
+                            const RequirementsSpec& requirements) {
+  if (const std::optional<double> reserve = requirements.throttle_reserve) {
+    report["throttle_reserve_requirement"] = {
+        {"reserve", *reserve},
+        {"throttle", number(trim.throttle)},
+        {"margin", number(throttle_reserve_margin(trim.throttle, limits, *reserve))}};
+  }
+  if (const std::optional<double> reserve = requirements.elevator_reserve_rad) {
+    report["elevator_reserve_requirement"] = {
+        {"reserve_deg", rad_to_deg(*reserve)},
+        {"elevator_deg", number(rad_to_deg(trim.elevator_rad))},
+        {"margin", number(elevator_reserve_margin(trim.elevator_rad, limits, *reserve))}};
   }
 }
 

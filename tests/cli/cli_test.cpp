@@ -1,6 +1,8 @@
 // The command line: exit codes, the documented JSON keys, errors that name their cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -120,6 +122,37 @@ TEST(Cli, DesignSummaryShowsALoneRealPhugoidAsRootAndTimeConstant) {
   EXPECT_NE(run.out.find(expected), std::string::npos) << expected << "\n" << run.out;
   EXPECT_NE(run.out.find("real root (L1, pole table)"), std::string::npos) << run.out;
   EXPECT_EQ(run.out.find("+24.00"), std::string::npos) << run.out;
+}
+
+// The approach's trim reserves on its open-loop trim (analyze) and on its design's trim (design):
+// the margins from the printed trim by hand, (min(dt, 1 - dt) - r) / r and (25 - |de| - r) / r.
+TEST(Cli, AnalyzeAndDesignJudgeTheTrimReserves) {
+  const std::string problem = std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_approach_c.yaml";
+  for (const std::string command : {"analyze", "design --no-validation"}) {
+    const auto run = run_cli(command + " " + problem + " --json");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const json j = json::parse(run.out);
+    const json& t = j["throttle_reserve_requirement"];
+    const double throttle = t["throttle"].get<double>();
+    EXPECT_EQ(t["reserve"].get<double>(), 0.05);
+    EXPECT_NEAR(t["margin"].get<double>(), (std::min(throttle, 1.0 - throttle) - 0.05) / 0.05,
+                1e-12);
+    const json& e = j["elevator_reserve_requirement"];
+    EXPECT_EQ(e["reserve_deg"].get<double>(), 7.0);
+    EXPECT_NEAR(e["margin"].get<double>(),
+                (25.0 - std::abs(e["elevator_deg"].get<double>()) - 7.0) / 7.0, 1e-9);
+    if (command == "analyze") {
+      EXPECT_NEAR(throttle, 0.0448, 1e-4);  // unmorphed: below the reserve
+      EXPECT_LT(t["margin"].get<double>(), 0.0);
+    } else {
+      EXPECT_GE(t["margin"].get<double>(), 0.0);  // the design morphed for drag
+    }
+  }
+  const auto text = run_cli("analyze " + problem);
+  EXPECT_NE(text.out.find("Throttle reserve 0.05 each side (requirements.throttle_reserve): trim "
+                          "throttle 0.0448, margin -0.104, NOT met"),
+            std::string::npos)
+      << text.out;
 }
 
 TEST(Cli, AnalyzeSeedConditionExitsOneNamingTheLift) {

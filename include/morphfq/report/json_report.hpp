@@ -64,4 +64,11 @@ void add_response_analysis_json(nlohmann::json& report, const AircraftLinearMode
                                 const ControllerSpec& controller, const Gains& gains,
                                 const ModeAnalysis& modes, const RequirementsSpec& requirements);
 
+/// The trim reserves a problem requires (requirements.throttle_reserve, elevator_reserve_deg),
+/// judged on `trim`, added to `report`: "throttle_reserve_requirement": {"reserve", "throttle",
+/// "margin"} and "elevator_reserve_requirement": {"reserve_deg", "elevator_deg", "margin"}, each
+/// only when required.
+void add_trim_reserves_json(nlohmann::json& report, const Trim& trim, const TrimLimits& limits,
+                            const RequirementsSpec& requirements);
+
 }  // namespace morphfq
