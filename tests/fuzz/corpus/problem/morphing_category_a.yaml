@@ -5,7 +5,7 @@
 name: morphing_category_a
 description: Seed morphing aircraft, 60 m/s, 2000 m, category A
 expect: level1
-expect_min_margin: 0.12
+expect_min_margin: 0.15
 aircraft:
   mass_kg: 1247.0
   wing_area_m2: 17.09
@@ -43,10 +43,22 @@ elevator:
 requirements:
   category: A
   class: I
+  # As problems/morphing_navion.yaml: the 50 Hz sampled loop keeps the short period's and the
+  # phugoid's zeta and wn within 5 % of the continuous design's (problems/README.md).
+  sampled_loop_tolerance: 0.05
+  command_response:       # theta to a theta_ref step (problems/README.md)
+    settling_time_s: 10.0 # 2 % band
+    overshoot_pct: 20.0
 controller:
   structure: pitch_attitude_pid
   auto_throttle: false
   actuator_time_constant_s: 0.05
+  bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
+    Kp: [0.0, 5.0]
+    Ki: [0.0, 21.0]       # the box of morphing_navion.yaml; the design ends at Ki 12.2
+    Kd: [0.0, 2.0]
+    b: [0.0, 1.0]
+    Tf_s: [0.0, 2.0]
 design:
   objective: max_margin
   algorithm: GN_DIRECT_L

@@ -42,13 +42,44 @@ elevator:
 requirements:
   category: B
   class: I
+  # The loop flown is sampled at simulation.sample_time_s (0.02 s by default): its short period
+  # and phugoid must keep zeta and wn within 5 % of the continuous design's (the validation's
+  # sampled-loop tolerance, now a design requirement; problems/README.md).
+  sampled_loop_tolerance: 0.05
+  command_response:       # theta to a theta_ref step (problems/README.md)
+    settling_time_s: 10.0 # 2 % band
+    overshoot_pct: 20.0
 controller:
   structure: pitch_attitude_pid
   auto_throttle: false
   actuator_time_constant_s: 0.05
+  bounds:                 # two-degree-of-freedom law: setpoint weight b, prefilter Tf_s
+    Kp: [0.0, 5.0]
+    Ki: [0.0, 21.0]       # the design ends at Ki 11.8, where cap, phase margin and sampled loop meet
+    Kd: [0.0, 2.0]
+    b: [0.0, 1.0]
+    Tf_s: [0.0, 2.0]
 design:
   objective: max_margin
   algorithm: GN_DIRECT_L
   local: LN_COBYLA
   max_evaluations: 4000
   seed: 1
+envelope:               # morphfq schedule (docs/schedule.md); the other keys keep their defaults
+  # The grid designs' tie-break (docs/schedule.md "The gains stage") judges the bilinear
+  # interpolation of the grid designs half a cell away; a global quadratic through the same
+  # designs leaves 8 of 153 verification points below Level 1.
+  schedule: bilinear
+uncertainty:            # morphfq robust (docs/robust.md)
+  fit_scale: 1.0        # the fitted surfaces' covariance, on: the table has 3 degrees of freedom
+  samples: 1000
+  seed: 1
+  parameters:           # relative bounds of the textbook and mass data
+    CLq: {bound: 0.3, distribution: uniform}
+    Cmq: {bound: 0.3, distribution: uniform}
+    Cmalpha_dot: {bound: 0.3, distribution: uniform}
+    CLde: {bound: 0.15, distribution: uniform}
+    Cmde: {bound: 0.15, distribution: uniform}
+    mass: {bound: 0.1, distribution: normal}
+    inertia_yy: {bound: 0.15, distribution: normal}
+    thrust: {bound: 0.1, distribution: uniform}

@@ -41,5 +41,15 @@ flight_condition:
 requirements:
   category: B
   class: I
+controller:
+  bounds:               # Ki above the default box [0, 2], where it was pinned; the design's
+    Kp: [0.0, 5.0]      # Ki 3.76 is the same with any Ki box from 5 to 30
+    Ki: [0.0, 10.0]
+    Kd: [0.0, 2.0]
 design:
   fix_morphing: true    # fixed coefficients: there is nothing to morph, design the gains only
+envelope:               # morphfq schedule over the default 40-80 m/s, 0-4000 m envelope
+  # The grid designs interpolated cell by cell: the default global quadratic through the same
+  # 45 designs leaves 3 of 153 verification points below Level 1 (margin -0.476 at 40 m/s,
+  # 3500 m); bilinear verifies them all (smallest margin 0.265 at 80 m/s, 4000 m).
+  schedule: bilinear
