@@ -53,16 +53,18 @@ void print_trim_reserves(const Trim& t, const TrimLimits& limits, const Requirem
   const auto verdict = [](double margin) { return margin >= 0.0 ? "met" : "NOT met"; };
   if (q.throttle_reserve) {
     const double m = throttle_reserve_margin(t.throttle, limits, *q.throttle_reserve);
-    std::cout << format("Throttle reserve %.3g each side (requirements.throttle_reserve): trim "
-                        "throttle %.4f, margin %+.3f, %s\n",
-                        *q.throttle_reserve, t.throttle, m, verdict(m));
+    std::cout << format(
+        "Throttle reserve %.3g each side (requirements.throttle_reserve): trim "
+        "throttle %.4f, margin %+.3f, %s\n",
+        *q.throttle_reserve, t.throttle, m, verdict(m));
   }
   if (q.elevator_reserve_rad) {
     const double m = elevator_reserve_margin(t.elevator_rad, limits, *q.elevator_reserve_rad);
-    std::cout << format("Elevator reserve %.3g deg (requirements.elevator_reserve_deg): trim "
-                        "elevator %.2f deg of +-%.0f, margin %+.3f, %s\n",
-                        rad_to_deg(*q.elevator_reserve_rad), rad_to_deg(t.elevator_rad),
-                        rad_to_deg(limits.elevator_limit_rad), m, verdict(m));
+    std::cout << format(
+        "Elevator reserve %.3g deg (requirements.elevator_reserve_deg): trim "
+        "elevator %.2f deg of +-%.0f, margin %+.3f, %s\n",
+        rad_to_deg(*q.elevator_reserve_rad), rad_to_deg(t.elevator_rad),
+        rad_to_deg(limits.elevator_limit_rad), m, verdict(m));
   }
 }
 

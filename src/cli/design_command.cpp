@@ -174,21 +174,21 @@ void print_design_and_trim(const DesignResult& r, const DesignOptions& options) 
                         100.0 * *options.requirements.sampled_loop_tolerance);
   }
   if (r.open_loop.ok() && options.requirements.throttle_reserve) {
-    std::cout << format("Throttle reserve: trim throttle %.3f leaves %.3f free below and %.3f "
-                        "above (required %.3g each side): margin %+.3f\n",
-                        r.evaluation.throttle, r.evaluation.throttle, 1.0 - r.evaluation.throttle,
-                        *options.requirements.throttle_reserve, r.evaluation.throttle_margin);
+    std::cout << format(
+        "Throttle reserve: trim throttle %.3f leaves %.3f free below and %.3f "
+        "above (required %.3g each side): margin %+.3f\n",
+        r.evaluation.throttle, r.evaluation.throttle, 1.0 - r.evaluation.throttle,
+        *options.requirements.throttle_reserve, r.evaluation.throttle_margin);
   }
   if (r.open_loop.ok() && options.requirements.elevator_reserve_rad) {
     const Trim& t = r.open_loop.trim.trim;
-    std::cout << format("Elevator reserve: trim elevator %.2f deg leaves %.2f deg of the %.0f deg "
-                        "travel (required %.3g deg): margin %+.3f\n",
-                        rad_to_deg(t.elevator_rad),
-                        rad_to_deg(r.open_loop.plant.limits.elevator_limit_rad -
-                                   std::abs(t.elevator_rad)),
-                        rad_to_deg(r.open_loop.plant.limits.elevator_limit_rad),
-                        rad_to_deg(*options.requirements.elevator_reserve_rad),
-                        r.evaluation.elevator_margin);
+    std::cout << format(
+        "Elevator reserve: trim elevator %.2f deg leaves %.2f deg of the %.0f deg "
+        "travel (required %.3g deg): margin %+.3f\n",
+        rad_to_deg(t.elevator_rad),
+        rad_to_deg(r.open_loop.plant.limits.elevator_limit_rad - std::abs(t.elevator_rad)),
+        rad_to_deg(r.open_loop.plant.limits.elevator_limit_rad),
+        rad_to_deg(*options.requirements.elevator_reserve_rad), r.evaluation.elevator_margin);
   }
   std::cout << format("Search: %s + %s, %d evaluations, %.3f s: %s\n",
                       r.optimizer.algorithm.c_str(), r.optimizer.local.c_str(),

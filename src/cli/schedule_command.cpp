@@ -421,8 +421,8 @@ int run(ScheduleCommand command) {
     print_json(report);
   } else if (!command.common.quiet) {
     print_text(result, options, problem, command.common.verbose, single);
-    for (const auto& [where, e] : {std::pair{"grid", &benefit.grid},
-                                   std::pair{"verification", &benefit.verification}}) {
+    for (const auto& [where, e] :
+         {std::pair{"grid", &benefit.grid}, std::pair{"verification", &benefit.verification}}) {
       std::cout << "Benefit at the " << where << " points: ";
       if (!e->enabling_note.empty()) std::cout << e->enabling_note << "; ";
       std::cout << e->note << "\n";

@@ -380,8 +380,8 @@ std::array<double, kMarginCount> constraint_margins(const CandidateEvaluation& e
   c[5] = o.require_loop_margins ? e.phase_margin_normalised : kMarginClamp;
   c[6] = e.decay_margin;
   for (int k = 0; k < kCommandMarginCount; ++k) c[kCommandMarginFirst + k] = e.command_margins[k];
-  c[kResponseMargin] = std::min(
-      {e.response_margin, e.sampled_loop_margin, e.throttle_margin, e.elevator_margin});
+  c[kResponseMargin] =
+      std::min({e.response_margin, e.sampled_loop_margin, e.throttle_margin, e.elevator_margin});
   return c;
 }
 
@@ -523,8 +523,7 @@ void judge_trim_reserves(const OpenLoopResult& open, const DesignOptions& o,
     e.margin = std::min(e.margin, e.throttle_margin);
   }
   if (const std::optional<double> reserve = o.requirements.elevator_reserve_rad) {
-    e.elevator_margin =
-        elevator_reserve_margin(open.trim.trim.elevator_rad, limits, *reserve);
+    e.elevator_margin = elevator_reserve_margin(open.trim.trim.elevator_rad, limits, *reserve);
     e.elevator_met = e.elevator_margin >= 0.0;
     e.margin = std::min(e.margin, e.elevator_margin);
   }
@@ -1184,10 +1183,9 @@ FailureExplanation failed_margin_floor(const DesignResult& r, const DesignOption
 
 // The requirements in the order the constraints are ranked: the first one failed is reported.
 constexpr std::array<FailureCheck, 10> kFailureChecks = {
-    failed_trim,         failed_stability,        failed_level1,
-    failed_command_response, failed_response,     failed_sampled_loop,
-    failed_throttle_reserve, failed_elevator_reserve, failed_loop_margins,
-    failed_margin_floor};
+    failed_trim,         failed_stability,    failed_level1,           failed_command_response,
+    failed_response,     failed_sampled_loop, failed_throttle_reserve, failed_elevator_reserve,
+    failed_loop_margins, failed_margin_floor};
 
 void explain_failure(DesignResult& r, const DesignOptions& o) {
   for (const FailureCheck check : kFailureChecks) {

@@ -8,7 +8,8 @@ namespace morphfq {
 namespace {
 constexpr double kReserveMarginClamp = 10.0;
 double clamp_reserve_margin(double m) {
-  return std::isnan(m) ? -kReserveMarginClamp : std::clamp(m, -kReserveMarginClamp, kReserveMarginClamp);
+  return std::isnan(m) ? -kReserveMarginClamp
+                       : std::clamp(m, -kReserveMarginClamp, kReserveMarginClamp);
 }
 }  // namespace
 

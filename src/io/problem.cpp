@@ -518,8 +518,7 @@ void read_requirements(const Section& top, RequirementsSpec& r) {
   const auto s = top.section(
       "requirements", {"category", "class", "command_response", "closed_loop_poles", "bandwidth",
                        "equivalent_system", "equivalent_system_band_rad_s",
-                       "sampled_loop_tolerance", "throttle_reserve",
-                       "elevator_reserve_deg"});
+                       "sampled_loop_tolerance", "throttle_reserve", "elevator_reserve_deg"});
   if (!s) return;
   s->enumeration("category", r.category, kFlightCategoryNames);
   s->enumeration("class", r.aircraft_class, kAircraftClassNames);

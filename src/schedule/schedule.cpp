@@ -418,20 +418,23 @@ bool explain_further_requirement(const CandidateEvaluation& e, const DesignOptio
     text = name + " (requirements." + name + format("); margin %.4g", e.response_margin);
   } else if (!e.sampled_loop_met) {
     name = "sampled_loop";
-    text = format("the loop sampled at T = %.3g s within %.3g %% of the continuous loop's modes "
-                  "(requirements.sampled_loop_tolerance); margin %.4g",
-                  d.sample_time_s, 100.0 * d.requirements.sampled_loop_tolerance.value_or(0.0),
-                  e.sampled_loop_margin);
+    text = format(
+        "the loop sampled at T = %.3g s within %.3g %% of the continuous loop's modes "
+        "(requirements.sampled_loop_tolerance); margin %.4g",
+        d.sample_time_s, 100.0 * d.requirements.sampled_loop_tolerance.value_or(0.0),
+        e.sampled_loop_margin);
   } else if (!e.throttle_met) {
     name = "throttle_reserve";
-    text = format("the trim throttle leaves %.3g of its range free on each side "
-                  "(requirements.throttle_reserve); got trim throttle %.4g, margin %.4g",
-                  d.requirements.throttle_reserve.value_or(0.0), e.throttle, e.throttle_margin);
+    text = format(
+        "the trim throttle leaves %.3g of its range free on each side "
+        "(requirements.throttle_reserve); got trim throttle %.4g, margin %.4g",
+        d.requirements.throttle_reserve.value_or(0.0), e.throttle, e.throttle_margin);
   } else if (!e.elevator_met) {
     name = "elevator_reserve";
-    text = format("the trim elevator leaves %.3g deg of its travel (requirements."
-                  "elevator_reserve_deg); margin %.4g",
-                  rad_to_deg(d.requirements.elevator_reserve_rad.value_or(0.0)), e.elevator_margin);
+    text = format(
+        "the trim elevator leaves %.3g deg of its travel (requirements."
+        "elevator_reserve_deg); margin %.4g",
+        rad_to_deg(d.requirements.elevator_reserve_rad.value_or(0.0)), e.elevator_margin);
   } else {
     return false;
   }

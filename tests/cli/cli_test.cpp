@@ -127,7 +127,8 @@ TEST(Cli, DesignSummaryShowsALoneRealPhugoidAsRootAndTimeConstant) {
 // The approach's trim reserves on its open-loop trim (analyze) and on its design's trim (design):
 // the margins from the printed trim by hand, (min(dt, 1 - dt) - r) / r and (25 - |de| - r) / r.
 TEST(Cli, AnalyzeAndDesignJudgeTheTrimReserves) {
-  const std::string problem = std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_approach_c.yaml";
+  const std::string problem =
+      std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_approach_c.yaml";
   for (const std::string command : {"analyze", "design --no-validation"}) {
     const auto run = run_cli(command + " " + problem + " --json");
     ASSERT_EQ(run.exit_code, 0) << run.err;

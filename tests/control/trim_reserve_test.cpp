@@ -58,8 +58,8 @@ TEST(TrimReserve, MarginsByHand) {
 // 2500 N of full throttle, then (min(dt, 1 - dt) - r) / r.
 TEST(ThrottleReserve, MarginIsTheFreeThrottleBeyondTheReserveOverTheReserve) {
   const ApproachFixture& f = approach();
-  const CandidateEvaluation e =
-      evaluate_candidate(f.model, with_reserve(0.05), f.point, DesignPoint{0.0, 0.0, f.options.controller.gains});
+  const CandidateEvaluation e = evaluate_candidate(
+      f.model, with_reserve(0.05), f.point, DesignPoint{0.0, 0.0, f.options.controller.gains});
   ASSERT_TRUE(e.trimmed);
   const TrimResult trim = trim_aircraft(f.model.at(0.0, 0.0), f.point);
   ASSERT_TRUE(trim.ok());
@@ -104,7 +104,8 @@ TEST(ThrottleReserve, TheApproachDesignMorphsForTheDragTheReserveNeeds) {
   // D = T cos(alpha) - W sin(gamma) >= 0.05 T_max cos(alpha) + W sin(3 deg).
   const double weight_N = f.problem.aircraft.mass_kg * kGravity_m_s2;
   const Trim& t = r.open_loop.trim.trim;
-  EXPECT_GE(t.drag_N, 0.05 * 2500.0 * std::cos(t.alpha_rad) + weight_N * std::sin(deg_to_rad(3.0)) - 1e-6);
+  EXPECT_GE(t.drag_N,
+            0.05 * 2500.0 * std::cos(t.alpha_rad) + weight_N * std::sin(deg_to_rad(3.0)) - 1e-6);
 
   DesignOptions unmorphed = f.options;
   unmorphed.fix_morphing = true;
