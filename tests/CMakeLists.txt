@@ -72,13 +72,15 @@ set(MORPHFQ_TEST_SUPPORT
   support/default_open_loop.cpp
   support/eigen_reference.cpp
   support/navion.cpp
-  support/run_cli.cpp)
+  support/run_cli.cpp
+  support/shipped_problem.cpp)
 list(TRANSFORM MORPHFQ_TEST_SUPPORT PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 if(MORPHFQ_TEST_SUPPORT)
   add_library(morphfq_test_support STATIC ${MORPHFQ_TEST_SUPPORT})
   target_link_libraries(morphfq_test_support PUBLIC morphfq GTest::gtest morphfq_warnings)
   target_include_directories(morphfq_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(morphfq_test_support PRIVATE MORPHFQ_CLI="$<TARGET_FILE:morphfq_cli>")
+  target_compile_definitions(morphfq_test_support PRIVATE MORPHFQ_CLI="$<TARGET_FILE:morphfq_cli>"
+                             MORPHFQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(morphfq_test_support morphfq_cli)
 endif()
 

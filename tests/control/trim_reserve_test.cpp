@@ -16,20 +16,15 @@
 #include "morphfq/io/problem.hpp"
 #include "morphfq/model/trim.hpp"
 #include "morphfq/simulation/validation.hpp"
+#include "support/shipped_problem.hpp"
 
 namespace morphfq {
 namespace {
 
-struct ApproachFixture {
-  Problem problem =
-      load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_approach_c.yaml");
-  AircraftModel model = AircraftModel::from_problem(problem);
-  OperatingPoint point = make_operating_point(problem.flight_condition);
-  DesignOptions options = design_options_from_problem(problem);
-};
+using ApproachFixture = test::ShippedProblem;
 
 const ApproachFixture& approach() {
-  static const ApproachFixture f;
+  static const ApproachFixture f("morphing_approach_c.yaml");
   return f;
 }
 

@@ -8,24 +8,15 @@
 #include "morphfq/io/problem.hpp"
 #include "morphfq/model/trim.hpp"
 #include "morphfq/schedule/schedule.hpp"
+#include "support/shipped_problem.hpp"
 
 namespace morphfq {
 namespace {
 
-struct ApproachSchedule {
-  Problem problem =
-      load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_approach_c.yaml");
-  AircraftModel model = AircraftModel::from_problem(problem);
-  ScheduleOptions options = [this] {
-    ScheduleOptions o = schedule_options_from_problem(problem);
-    o.transition.enabled = false;
-    return o;
-  }();
-  ScheduleResult result = synthesize_schedule(model, options);
-};
+using ApproachSchedule = test::ShippedSchedule;
 
 const ApproachSchedule& approach_schedule() {
-  static const ApproachSchedule s;
+  static const ApproachSchedule s("morphing_approach_c.yaml");
   return s;
 }
 

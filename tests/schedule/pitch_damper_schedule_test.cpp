@@ -12,20 +12,15 @@
 #include "morphfq/control/design.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/schedule/schedule.hpp"
+#include "support/shipped_problem.hpp"
 
 namespace morphfq {
 namespace {
 
-struct PitchDamperProblem {
-  Problem problem =
-      load_problem(std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_pitch_damper_loes.yaml");
-  AircraftModel model = AircraftModel::from_problem(problem);
-  OperatingPoint point = make_operating_point(problem.flight_condition);
-  DesignOptions options = design_options_from_problem(problem);
-};
+using PitchDamperProblem = test::ShippedProblem;
 
 const PitchDamperProblem& pitch_damper() {
-  static const PitchDamperProblem p;
+  static const PitchDamperProblem p("morphing_pitch_damper_loes.yaml");
   return p;
 }
 

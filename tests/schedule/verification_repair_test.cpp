@@ -13,27 +13,16 @@
 #include "morphfq/core/error.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/schedule/schedule.hpp"
+#include "support/shipped_problem.hpp"
 
 namespace morphfq {
 namespace {
 
-const std::string kRepairProblem =
-    std::string(MORPHFQ_SOURCE_DIR) + "/problems/morphing_min_drag.yaml";
-
 // The shipped min_drag schedule (bilinear, 9 x 5 grid; it verifies), without the transition.
-struct RepairedMinDragSchedule {
-  Problem problem = load_problem(kRepairProblem);
-  AircraftModel model = AircraftModel::from_problem(problem);
-  ScheduleOptions options = [this] {
-    ScheduleOptions o = schedule_options_from_problem(problem);
-    o.transition.enabled = false;
-    return o;
-  }();
-  ScheduleResult result = synthesize_schedule(model, options);
-};
+using RepairedMinDragSchedule = test::ShippedSchedule;
 
 const RepairedMinDragSchedule& repair_schedule_fixture() {
-  static const RepairedMinDragSchedule s;
+  static const RepairedMinDragSchedule s("morphing_min_drag.yaml");
   return s;
 }
 
