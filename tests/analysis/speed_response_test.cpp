@@ -91,6 +91,16 @@ TEST(SpeedResponse, AutoThrottleLoopAgreesWithAZeroOrderHoldMarch) {
   EXPECT_NEAR(r.peak_speed_change_m_s_per_deg, peak * per_degree,
               1e-4 * std::abs(peak * per_degree));
   EXPECT_NEAR(r.peak_time_s, peak_time, 0.05);
+  // The peak is the extremum itself: the state at the reported time by a second method (the
+  // exact ZOH of the step over [0, t], i.e. the matrix exponential) has V' = (A x + b)_V = 0,
+  // and its V is the reported peak.
+  const ZohMatrices at_peak = zoh_matrices(cl.system.A, cl.system.B.col(0), r.peak_time_s);
+  const Eigen::VectorXd x_peak = at_peak.Bd;
+  const double slope = (cl.system.A * x_peak + cl.system.B.col(0))(0);
+  const double slope_scale = (cl.system.A.row(0).cwiseAbs() * x_peak.cwiseAbs())(0) + 1.0;
+  EXPECT_NEAR(slope, 0.0, 1e-9 * slope_scale);
+  EXPECT_NEAR(x_peak(0) * per_degree, r.peak_speed_change_m_s_per_deg,
+              1e-9 * std::abs(r.peak_speed_change_m_s_per_deg));
   // The speed-error integrator trims the error out: V returns to its reference.
   EXPECT_NEAR(r.final_speed_change_m_s_per_deg, 0.0, 1e-9);
   EXPECT_NEAR(x(0) * per_degree, 0.0, 0.02 * std::abs(r.peak_speed_change_m_s_per_deg));

@@ -12,8 +12,9 @@ namespace morphfq {
 struct SpeedResponse {
   bool computed = false;  ///< false: the closed loop has no steady state or is not diagonalisable
   /// After a theta_ref step, per degree of command (m/s per deg): V - V0 where |V - V0| is
-  /// largest over the response (sampled on 4000 points up to five times the slowest time
-  /// constant, and its final value), and V(t -> inf) - V0.
+  /// largest over the response (found on 4000 points up to five times the slowest time
+  /// constant, the exponentials advanced by one product a point, then polished to the
+  /// extremum, a root of V', by bisection; or its final value), and V(t -> inf) - V0.
   double peak_speed_change_m_s_per_deg = std::numeric_limits<double>::quiet_NaN();
   double final_speed_change_m_s_per_deg = std::numeric_limits<double>::quiet_NaN();
   /// When that largest change occurs; +inf when it is the final value (V approaches it).
