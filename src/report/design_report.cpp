@@ -191,6 +191,7 @@ json validation_json(const ValidationResult& v) {
                  {"peak_elevator_deg", number(rad_to_deg(s.peak_elevator_rad))},
                  {"peak_elevator_rate_deg_s", number(rad_to_deg(s.peak_elevator_rate_rad_s))},
                  {"elevator_at_limit_fraction", number(s.elevator_at_limit_fraction)},
+                 {"throttle_saturated_fraction", number(s.throttle_saturated_fraction)},
                  {"passed", s.passed},
                  {"linear", tracking_json(s.linear)},
                  {"nonlinear", tracking_json(s.nonlinear)},

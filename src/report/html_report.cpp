@@ -539,6 +539,10 @@ std::string step_response_part(const HtmlReportInput& in) {
                               fmt(in.elevator_limit_deg, "%.3g") + " deg)"});
   t.row({"peak elevator rate", cell(at(step, "peak_elevator_rate_deg_s")) + " deg/s"});
   t.row({"time at the elevator limit", cell(at(step, "elevator_at_limit_fraction"))});
+  if (at(step, "throttle_saturated_fraction").is_number() &&
+      at(step, "throttle_saturated_fraction").get<double>() > 0.0) {
+    t.row({"time at a throttle limit", cell(at(step, "throttle_saturated_fraction"))});
+  }
   o << "<div>" << t.html() << "</div></div>\n";
   return o.str();
 }

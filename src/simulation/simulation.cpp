@@ -652,6 +652,12 @@ std::string SimulationSummary::one_line() const {
                 "limit %.3g %% of the time; %.3g ms",
                 samples, rad_to_deg(peak_elevator_rad), rad_to_deg(peak_elevator_rate_rad_s),
                 100.0 * elevator_at_limit_fraction, wall_time_s * 1e3);
+  if (throttle_saturated_fraction > 0.0) {
+    char throttle[96];
+    std::snprintf(throttle, sizeof throttle, "; throttle at a limit %.3g %% of the samples",
+                  100.0 * throttle_saturated_fraction);
+    return head + figures + throttle;
+  }
   return head + figures;
 }
 

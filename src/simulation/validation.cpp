@@ -226,6 +226,7 @@ StepResponseValidation pitch_step_response(const SimulationSetup& setup,
   r.peak_elevator_rate_rad_s = sim.summary.peak_elevator_rate_rad_s;
   r.elevator_at_limit_fraction = sim.summary.elevator_at_limit_fraction;
   r.elevator_rate_limited_fraction = sim.summary.elevator_rate_limited_fraction;
+  r.throttle_saturated_fraction = sim.summary.throttle_saturated_fraction;
   r.linear = check_tracking(sim, r.step_rad, step, requirement, "linear sampled loop,");
   r.linear_validity = check_linear_validity(sim);
   SimulationOptions small = o;

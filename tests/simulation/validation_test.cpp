@@ -8,9 +8,12 @@
 
 #include "morphfq/analysis/closed_loop.hpp"
 #include "morphfq/analysis/command_response.hpp"
+#include "morphfq/control/design.hpp"
+#include "morphfq/core/units.hpp"
 #include "morphfq/io/problem.hpp"
 #include "morphfq/model/longitudinal_equations.hpp"
 #include "morphfq/simulation/validation.hpp"
+#include "support/shipped_problem.hpp"
 
 namespace morphfq {
 namespace {
@@ -258,6 +261,35 @@ TEST_F(ValidationTest, PitchStepFiguresAreReported) {
       pitch_step_response(make_simulation_setup(*open_, damper, g), o);
   EXPECT_FALSE(none.available);
   EXPECT_NE(none.note.find("pitch_damper"), std::string::npos);
+}
+
+// The approach (problems/morphing_approach_c.yaml) trims at throttle 0.062. A 5 deg nose-down
+// command steepens the -3 deg path to -8 deg: the auto-throttle runs to idle at once and stays
+// there while the speed climbs. The step's throttle-limit share agrees with a count over the
+// flown history (the throttle command at -trim throttle, i.e. idle); the nose-up step never
+// reaches a limit.
+TEST(ValidationThrottle, ANoseDownStepOnTheApproachSitsAtIdle) {
+  const test::ShippedProblem approach("morphing_approach_c.yaml");
+  const DesignResult d = design_controller(approach.model, approach.point, approach.options);
+  ASSERT_TRUE(d.feasible) << d.failed_requirement_text;
+  const SimulationSetup setup =
+      make_simulation_setup(d.open_loop, approach.options.controller, d.design.gains);
+  SimulationOptions o = simulation_options(approach.problem);
+  o.spec.pitch_step_rad = deg_to_rad(-5.0);
+  const StepResponseValidation down = pitch_step_response(setup, o);
+  ASSERT_TRUE(down.available);
+  o.spec.scenario = Scenario::pitch_step;
+  o.event_time_s = 0.0;
+  const SimulationResult flown = simulate_linear(setup, o);
+  const double idle = -setup.trim.throttle;
+  const auto at_idle = std::count_if(flown.history.throttle.begin(), flown.history.throttle.end(),
+                                     [&](double t) { return t <= idle + 1e-12; });
+  const double share = static_cast<double>(at_idle) / flown.history.throttle.size();
+  EXPECT_GT(down.throttle_saturated_fraction, 0.9);
+  EXPECT_NEAR(down.throttle_saturated_fraction, share, 2.0 / flown.history.throttle.size());
+  EXPECT_GT(down.linear_validity.max_speed_deviation_m_s, 10.0);  // the speed runs away
+  o.spec.pitch_step_rad = deg_to_rad(5.0);
+  EXPECT_EQ(pitch_step_response(setup, o).throttle_saturated_fraction, 0.0);
 }
 
 }  // namespace

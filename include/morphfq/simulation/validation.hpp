@@ -131,6 +131,9 @@ struct StepResponseValidation {
   double peak_elevator_rate_rad_s = 0.0;
   double elevator_at_limit_fraction = 0.0;
   double elevator_rate_limited_fraction = 0.0;
+  /// The share of the samples at which the auto-throttle's command sat on a throttle limit
+  /// (idle or full; 0 without the auto-throttle): there the speed loop holds nothing.
+  double throttle_saturated_fraction = 0.0;
   /// Where the linear step (step_rad) left the linear model's range (|dV| over 10 % of the
   /// trim speed or |d alpha| over 5 deg, linear_validity.hpp); the tracking figures before
   /// first_exceeded_s are the model's, after it the nonlinear check speaks.
