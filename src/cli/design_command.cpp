@@ -260,10 +260,11 @@ void print_command_steps(const DesignResult& r, const DesignOptions& options,
                 << "\n";
     }
     if (validation->step_response.throttle_saturated_fraction > 0.0) {
-      std::cout << format("  the auto-throttle sat on a throttle limit (idle or full) for %.0f %% "
-                          "of that step: the speed loop held nothing there (max |dV| %.1f m/s)\n",
-                          100.0 * validation->step_response.throttle_saturated_fraction,
-                          validation->step_response.linear_validity.max_speed_deviation_m_s);
+      std::cout << format(
+          "  the auto-throttle sat on a throttle limit (idle or full) for %.0f %% "
+          "of that step: the speed loop held nothing there (max |dV| %.1f m/s)\n",
+          100.0 * validation->step_response.throttle_saturated_fraction,
+          validation->step_response.linear_validity.max_speed_deviation_m_s);
     }
     const LinearValidity& v = validation->step_response.linear_validity;
     if (!v.within) {
