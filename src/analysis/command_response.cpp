@@ -798,28 +798,38 @@ CommandResponse command_response_of(const ExponentialSum& theta_terms,
   return r;
 }
 
+StepDecomposition step_decomposition(const StateSpace& system) {
+  StepDecomposition s;
+  const Eigen::MatrixXd& A = system.A;
+  const Eigen::Index n = A.rows();
+  if (n < 1 || n > 2 * kMaxExponentials || A.cols() != n) return s;
+  Eigen::EigenSolver<Eigen::MatrixXd> solver(A, true);
+  if (solver.info() != Eigen::Success) return s;
+  s.poles = solver.eigenvalues();
+  s.V = solver.eigenvectors();
+  s.A_lu.compute(A);
+  s.V_lu.compute(s.V);
+  s.ok = s.A_lu.isInvertible() && s.V_lu.isInvertible();
+  return s;
+}
+
 bool step_response_sums(const StateSpace& system, int input,
                         const std::vector<Eigen::RowVectorXd>& c, const std::vector<double>& d,
                         std::vector<ExponentialSum>& sums) {
-  const Eigen::MatrixXd& A = system.A;
-  const Eigen::Index n = A.rows();
+  return step_response_sums(step_decomposition(system), system, input, c, d, sums);
+}
+
+bool step_response_sums(const StepDecomposition& s, const StateSpace& system, int input,
+                        const std::vector<Eigen::RowVectorXd>& c, const std::vector<double>& d,
+                        std::vector<ExponentialSum>& sums) {
   sums.assign(c.size(), ExponentialSum{});
-  if (n < 1 || n > 2 * kMaxExponentials || input < 0 || input >= system.B.cols() ||
-      c.size() != d.size()) {
-    return false;
-  }
+  if (!s.ok || input < 0 || input >= system.B.cols() || c.size() != d.size()) return false;
+  const Eigen::Index n = system.A.rows();
+  const Eigen::VectorXcd& poles = s.poles;
+  const Eigen::MatrixXcd& V = s.V;
   // Unit step from rest: x(t) = x_ss + V exp(L t) w with x_ss = -A^-1 b, w = -V^-1 x_ss.
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(A, true);
-  if (solver.info() != Eigen::Success) return false;
-  const Eigen::VectorXcd poles = solver.eigenvalues();
-  const Eigen::MatrixXcd V = solver.eigenvectors();
-  const Eigen::VectorXd b = system.B.col(input);
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  if (!lu.isInvertible()) return false;
-  const Eigen::VectorXd x_ss = -lu.solve(b);
-  const Eigen::FullPivLU<Eigen::MatrixXcd> vlu(V);
-  if (!vlu.isInvertible()) return false;
-  const Eigen::VectorXcd w = -vlu.solve(x_ss.cast<Complex>());
+  const Eigen::VectorXd x_ss = -s.A_lu.solve(Eigen::VectorXd(system.B.col(input)));
+  const Eigen::VectorXcd w = -s.V_lu.solve(x_ss.cast<Complex>());
   for (std::size_t k = 0; k < c.size(); ++k) {
     ExponentialSum& y = sums[k];
     y.final_value = c[k].dot(x_ss) + d[k];

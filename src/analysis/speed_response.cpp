@@ -75,8 +75,10 @@ SpeedResponse speed_response(const StateSpace& closed_loop, int speed_state, boo
   if (speed_state < 0 || speed_state >= n) return r;
   Eigen::RowVectorXd c = Eigen::RowVectorXd::Zero(n);
   c(speed_state) = 1.0;
+  // One decomposition of A for the theta_ref and the V_ref step.
+  const StepDecomposition decomposition = step_decomposition(closed_loop);
   std::vector<ExponentialSum> theta_step;
-  if (!step_response_sums(closed_loop, 0, {c}, {0.0}, theta_step)) return r;
+  if (!step_response_sums(decomposition, closed_loop, 0, {c}, {0.0}, theta_step)) return r;
   const ExponentialSum& v = theta_step[0];
   double slowest = 0.0;  // the largest time constant, s
   for (int i = 0; i < v.count; ++i) {
@@ -114,7 +116,7 @@ SpeedResponse speed_response(const StateSpace& closed_loop, int speed_state, boo
   r.speed_command = speed_command && closed_loop.B.cols() > 1;
   if (r.speed_command) {
     std::vector<ExponentialSum> speed_step;
-    if (step_response_sums(closed_loop, 1, {c}, {0.0}, speed_step)) {
+    if (step_response_sums(decomposition, closed_loop, 1, {c}, {0.0}, speed_step)) {
       r.speed_step = command_response_of(speed_step[0], speed_step[0], false, settling_band_pct);
     }
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 #include "morphfq/analysis/command_response_spec.hpp"
 #include "morphfq/core/state_space.hpp"
@@ -86,6 +87,17 @@ bool step_of_rational(const std::complex<double>* poles, int n, const double* nu
 CommandResponse command_response_of(const ExponentialSum& theta, const ExponentialSum& elevator,
                                     bool elevator_direct_feedthrough, double settling_band_pct);
 
+/// The eigen-decomposition of a system's A, made once for the step responses to any of its
+/// inputs (step_response_sums).
+struct StepDecomposition {
+  bool ok = false;  ///< false: A empty, larger than 2 kMaxExponentials, singular or not diagonalisable
+  Eigen::VectorXcd poles;
+  Eigen::MatrixXcd V;                         ///< eigenvectors
+  Eigen::FullPivLU<Eigen::MatrixXd> A_lu;     ///< of A
+  Eigen::FullPivLU<Eigen::MatrixXcd> V_lu;    ///< of V
+};
+StepDecomposition step_decomposition(const StateSpace& system);
+
 /// The unit step responses y_k(t) = c[k] x(t) + d[k] of `system` to its input `input` (a column
 /// of B), from rest, as sums of exponentials (eigen-decomposition of A; the final values
 /// -c[k] A^-1 b + d[k]). False (sums all empty) when A has more than 2 kMaxExponentials rows,
@@ -93,6 +105,10 @@ CommandResponse command_response_of(const ExponentialSum& theta, const Exponenti
 bool step_response_sums(const StateSpace& system, int input,
                         const std::vector<Eigen::RowVectorXd>& c, const std::vector<double>& d,
                         std::vector<ExponentialSum>& sums);
+/// The same from a decomposition of `system`'s A already made.
+bool step_response_sums(const StepDecomposition& decomposition, const StateSpace& system,
+                        int input, const std::vector<Eigen::RowVectorXd>& c,
+                        const std::vector<double>& d, std::vector<ExponentialSum>& sums);
 
 /// From a closed loop whose state `theta_state` is theta and `elevator_state` the elevator
 /// (-1: the elevator is output `elevator_output`, elevator = C(row) x + D(row) r), input 0
