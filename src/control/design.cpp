@@ -523,7 +523,7 @@ void judge_trim_reserves(const OpenLoopResult& open, const DesignOptions& o,
     e.margin = std::min(e.margin, e.throttle_margin);
   }
   if (const std::optional<double> reserve = o.requirements.elevator_reserve_rad) {
-    e.elevator_margin = elevator_reserve_margin(open.trim.trim.elevator_rad, limits, *reserve);
+    e.elevator_margin = elevator_reserve_margin(e.elevator_rad, limits, *reserve);
     e.elevator_met = e.elevator_margin >= 0.0;
     e.margin = std::min(e.margin, e.elevator_margin);
   }
@@ -602,7 +602,10 @@ CandidateEvaluation evaluation_start(const OpenLoopResult& open, const Box& box,
   e.point = candidate;
   e.trim_failure = open.trim.failure;
   e.drag_N = open.trim.trim.drag_N;
-  if (open.trim.ok()) e.throttle = open.trim.trim.throttle;
+  if (open.trim.ok()) {
+    e.throttle = open.trim.trim.throttle;
+    e.elevator_rad = open.trim.trim.elevator_rad;
+  }
   e.power_W = e.drag_N * open.point.speed_m_s / propulsive_efficiency(open.plant.propulsion);
   e.effort = candidate_effort(box, candidate);
   return e;
@@ -1081,8 +1084,8 @@ FailureExplanation failed_level1(const DesignResult& r, const DesignOptions& o) 
              e.equivalent_system_margin)};
 }
 
-FailureExplanation failed_command_response(const DesignResult& r, const DesignOptions& o) {
-  const CandidateEvaluation& e = r.evaluation;
+FailureExplanation failed_command_response(const CandidateEvaluation& e, const DesignOptions& o,
+                                           const std::string& reached) {
   if (e.command_response_met) return std::nullopt;
   const CommandResponseRequirement& q = o.requirements.command_response;
   const CommandResponse& c = e.command;
@@ -1103,61 +1106,77 @@ FailureExplanation failed_command_response(const DesignResult& r, const DesignOp
   return std::pair<std::string, std::string>{
       kCommandMarginNames[worst], std::string(kCommandMarginNames[worst]) +
                                       " <= " + format("%.3g ", limit[worst].value_or(0.0)) +
-                                      unit[worst] + " (requirements.command_response); best " +
-                                      format("%.3g ", value[worst]) + unit[worst]};
+                                      unit[worst] + " (requirements.command_response); " + reached +
+                                      format(" %.3g ", value[worst]) + unit[worst]};
 }
 
-FailureExplanation failed_response(const DesignResult& r, const DesignOptions& o) {
-  const CandidateEvaluation& e = r.evaluation;
+FailureExplanation failed_response(const CandidateEvaluation& e, const DesignOptions& o,
+                                   const std::string& reached) {
   if (e.response_met) return std::nullopt;
   const ClosedLoopPoleRequirement& p = o.requirements.closed_loop_poles;
   if (e.pole_margin < e.bandwidth_margin) {
     return std::pair<std::string, std::string>{
         "closed_loop_poles",
         format("non-classical closed-loop poles (requirements.closed_loop_poles): zeta >= %.3g, "
-               "time constant <= %.3g s when carrying > %.3g of the theta response; best "
-               "margin %.3g",
-               p.min_zeta, p.max_time_constant_s, p.theta_share_limit, e.pole_margin)};
+               "time constant <= %.3g s when carrying > %.3g of the theta response; ",
+               p.min_zeta, p.max_time_constant_s, p.theta_share_limit) +
+            reached + format(" margin %.3g", e.pole_margin)};
   }
   return std::pair<std::string, std::string>{
-      "bandwidth", format("pitch-attitude bandwidth and phase delay Level 1 (MIL-STD-1797A "
-                          "4.2.1.2); best margin %.3g",
-                          e.bandwidth_margin)};
+      "bandwidth", "pitch-attitude bandwidth and phase delay Level 1 (MIL-STD-1797A 4.2.1.2); " +
+                       reached + format(" margin %.3g", e.bandwidth_margin)};
 }
 
-FailureExplanation failed_sampled_loop(const DesignResult& r, const DesignOptions& o) {
-  const CandidateEvaluation& e = r.evaluation;
+FailureExplanation failed_sampled_loop(const CandidateEvaluation& e, const DesignOptions& o,
+                                       const std::string& reached) {
   if (e.sampled_loop_met) return std::nullopt;
   return std::pair<std::string, std::string>{
       "sampled_loop",
       format("the loop sampled at T = %.3g s keeps the short period's and the phugoid's zeta "
              "and wn within %.3g %% of the continuous loop's (requirements."
-             "sampled_loop_tolerance); best sampled-loop margin %.4g",
-             o.sample_time_s, 100.0 * o.requirements.sampled_loop_tolerance.value_or(0.0),
-             e.sampled_loop_margin)};
+             "sampled_loop_tolerance); ",
+             o.sample_time_s, 100.0 * o.requirements.sampled_loop_tolerance.value_or(0.0)) +
+          reached + format(" sampled-loop margin %.4g", e.sampled_loop_margin)};
 }
 
-FailureExplanation failed_throttle_reserve(const DesignResult& r, const DesignOptions& o) {
-  const CandidateEvaluation& e = r.evaluation;
+FailureExplanation failed_throttle_reserve(const CandidateEvaluation& e, const DesignOptions& o,
+                                           const std::string& reached) {
   if (e.throttle_met) return std::nullopt;
   const double reserve = o.requirements.throttle_reserve.value_or(0.0);
   return std::pair<std::string, std::string>{
       "throttle_reserve",
       format("the trim throttle leaves %.3g of its range free on each side (requirements."
-             "throttle_reserve: thrust to take off and to add); best trim throttle %.4g "
-             "(margin %.4g)",
-             reserve, e.throttle, e.throttle_margin)};
+             "throttle_reserve: thrust to take off and to add); ",
+             reserve) +
+          reached + format(" trim throttle %.4g (margin %.4g)", e.throttle, e.throttle_margin)};
 }
 
-FailureExplanation failed_elevator_reserve(const DesignResult& r, const DesignOptions& o) {
-  const CandidateEvaluation& e = r.evaluation;
+FailureExplanation failed_elevator_reserve(const CandidateEvaluation& e, const DesignOptions& o,
+                                           const std::string& reached) {
   if (e.elevator_met) return std::nullopt;
   return std::pair<std::string, std::string>{
       "elevator_reserve",
       format("the trim elevator leaves %.3g deg of its travel for the commands (requirements."
-             "elevator_reserve_deg); best trim elevator %.4g deg (margin %.4g)",
-             rad_to_deg(o.requirements.elevator_reserve_rad.value_or(0.0)),
-             rad_to_deg(r.open_loop.trim.trim.elevator_rad), e.elevator_margin)};
+             "elevator_reserve_deg); ",
+             rad_to_deg(o.requirements.elevator_reserve_rad.value_or(0.0))) +
+          reached +
+          format(" trim elevator %.4g deg (margin %.4g)", rad_to_deg(e.elevator_rad),
+                 e.elevator_margin)};
+}
+
+// The requirements judged on the candidate alone, in their rank order.
+FailureExplanation failed_further_requirement(const CandidateEvaluation& e, const DesignOptions& o,
+                                              const std::string& reached) {
+  for (const auto check : {failed_command_response, failed_response, failed_sampled_loop,
+                           failed_throttle_reserve, failed_elevator_reserve}) {
+    if (FailureExplanation x = check(e, o, reached)) return x;
+  }
+  return std::nullopt;
+}
+
+FailureExplanation failed_further_requirement_of_design(const DesignResult& r,
+                                                        const DesignOptions& o) {
+  return failed_further_requirement(r.evaluation, o, "best");
 }
 
 FailureExplanation failed_loop_margins(const DesignResult& r, const DesignOptions& o) {
@@ -1182,9 +1201,8 @@ FailureExplanation failed_margin_floor(const DesignResult& r, const DesignOption
 }
 
 // The requirements in the order the constraints are ranked: the first one failed is reported.
-constexpr std::array<FailureCheck, 10> kFailureChecks = {
-    failed_trim,         failed_stability,    failed_level1,           failed_command_response,
-    failed_response,     failed_sampled_loop, failed_throttle_reserve, failed_elevator_reserve,
+constexpr std::array<FailureCheck, 6> kFailureChecks = {
+    failed_trim,         failed_stability,   failed_level1, failed_further_requirement_of_design,
     failed_loop_margins, failed_margin_floor};
 
 void explain_failure(DesignResult& r, const DesignOptions& o) {
@@ -1248,6 +1266,11 @@ std::string limiting_name(const CandidateEvaluation& e, const ClosedLoopResult& 
 
 }  // namespace
 
+std::optional<std::pair<std::string, std::string>> further_requirement_failure(
+    const CandidateEvaluation& e, const DesignOptions& o, const std::string& reached) {
+  return failed_further_requirement(e, o, reached);
+}
+
 // -----------------------------------------------------------------------------------------
 
 std::vector<std::string> global_algorithm_names() {
@@ -1278,28 +1301,31 @@ DesignOptions design_options_from_problem(const Problem& problem) {
 
 namespace {
 
-// requirements.throttle_reserve and requirements.sampled_loop_tolerance (with the sample time it
-// needs).
-void validate_sampled_loop_and_throttle(const DesignOptions& o) {
-  const auto fail = [](const std::string& field, double value, const std::string& rule) {
-    throw InputError(field + ": " + rule + "; got " + format("%.6g", value));
-  };
+// Bad input: the field, its rule and the value given.
+[[noreturn]] void fail_design_option(const std::string& field, double value,
+                                     const std::string& rule) {
+  throw InputError(field + ": " + rule + "; got " + format("%.6g", value));
+}
+
+// requirements.throttle_reserve, requirements.elevator_reserve_deg and
+// requirements.sampled_loop_tolerance (with the sample time it needs).
+void validate_requirement_values(const DesignOptions& o) {
   if (const std::optional<double> reserve = o.requirements.throttle_reserve) {
     if (!(*reserve > 0.0 && *reserve < 0.5)) {
-      fail("requirements.throttle_reserve", *reserve, "must lie in (0, 0.5)");
+      fail_design_option("requirements.throttle_reserve", *reserve, "must lie in (0, 0.5)");
     }
   }
   if (const std::optional<double> reserve = o.requirements.elevator_reserve_rad) {
     if (!(*reserve > 0.0 && *reserve < deg_to_rad(60.0))) {
-      fail("requirements.elevator_reserve_deg", rad_to_deg(*reserve), "must lie in (0, 60)");
+      fail_design_option("requirements.elevator_reserve_deg", rad_to_deg(*reserve), "must lie in (0, 60)");
     }
   }
   if (const std::optional<double> tolerance = o.requirements.sampled_loop_tolerance) {
     if (!(*tolerance > 0.0 && *tolerance < 1.0)) {
-      fail("requirements.sampled_loop_tolerance", *tolerance, "must lie in (0, 1)");
+      fail_design_option("requirements.sampled_loop_tolerance", *tolerance, "must lie in (0, 1)");
     }
     if (!(o.sample_time_s > 0.0) || !std::isfinite(o.sample_time_s)) {
-      fail("simulation.sample_time_s", o.sample_time_s,
+      fail_design_option("simulation.sample_time_s", o.sample_time_s,
            "must be a finite number > 0 (requirements.sampled_loop_tolerance samples the loop)");
     }
   }
@@ -1316,9 +1342,7 @@ void validate(const DesignOptions& o) {
     loes.speed_m_s = 1.0;  // the trim speed, not known here
     validate_loes_options(loes);
   }
-  const auto fail = [](const std::string& field, double value, const std::string& rule) {
-    throw InputError(field + ": " + rule + "; got " + format("%.6g", value));
-  };
+  const auto& fail = fail_design_option;
   const auto check_unit_interval = [&](const char* field, double lower, double upper) {
     if (!(lower >= 0.0 && lower <= 1.0))
       fail(std::string(field) + " lower", lower, "must lie in [0, 1]");
@@ -1371,7 +1395,7 @@ void validate(const DesignOptions& o) {
   if (!(o.min_phase_margin_deg > 0.0 && o.min_phase_margin_deg <= 180.0)) {
     fail("design.min_phase_margin_deg", o.min_phase_margin_deg, "must lie in (0, 180]");
   }
-  validate_sampled_loop_and_throttle(o);
+  validate_requirement_values(o);
   if (!(o.anchor_weight >= 0.0) || !std::isfinite(o.anchor_weight)) {
     fail("design.anchor_weight", o.anchor_weight, "must be a finite number >= 0");
   }

@@ -14,6 +14,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "morphfq/analysis/closed_loop.hpp"
@@ -402,45 +403,6 @@ SchedulePoint design_grid_point(const AircraftModel& aircraft, const ScheduleOpt
 // ---------------------------------------------------------------------------------------
 // Verification.
 
-// The command response, response, sampled-loop and trim-reserve requirements: the first one the
-// candidate misses, named with its margin (false when it meets them all).
-bool explain_further_requirement(const CandidateEvaluation& e, const DesignOptions& d,
-                                 std::string& name, std::string& text) {
-  if (!e.command_response_met) {
-    int worst = 0;
-    for (int k = 1; k < kCommandMarginCount; ++k) {
-      if (e.command_margins[k] < e.command_margins[worst]) worst = k;
-    }
-    name = kCommandMarginNames[worst];
-    text = name + format(" (requirements.command_response); margin %.4g", e.command_margins[worst]);
-  } else if (!e.response_met) {
-    name = e.pole_margin < e.bandwidth_margin ? "closed_loop_poles" : "bandwidth";
-    text = name + " (requirements." + name + format("); margin %.4g", e.response_margin);
-  } else if (!e.sampled_loop_met) {
-    name = "sampled_loop";
-    text = format(
-        "the loop sampled at T = %.3g s within %.3g %% of the continuous loop's modes "
-        "(requirements.sampled_loop_tolerance); margin %.4g",
-        d.sample_time_s, 100.0 * d.requirements.sampled_loop_tolerance.value_or(0.0),
-        e.sampled_loop_margin);
-  } else if (!e.throttle_met) {
-    name = "throttle_reserve";
-    text = format(
-        "the trim throttle leaves %.3g of its range free on each side "
-        "(requirements.throttle_reserve); got trim throttle %.4g, margin %.4g",
-        d.requirements.throttle_reserve.value_or(0.0), e.throttle, e.throttle_margin);
-  } else if (!e.elevator_met) {
-    name = "elevator_reserve";
-    text = format(
-        "the trim elevator leaves %.3g deg of its travel (requirements."
-        "elevator_reserve_deg); margin %.4g",
-        rad_to_deg(d.requirements.elevator_reserve_rad.value_or(0.0)), e.elevator_margin);
-  } else {
-    return false;
-  }
-  return true;
-}
-
 // The requirement a candidate fails and its rule, with what was reached.
 void explain_candidate(const CandidateEvaluation& e, const AircraftModel& model,
                        const DesignOptions& d, const OperatingPoint& base, std::string& name,
@@ -483,7 +445,10 @@ void explain_candidate(const CandidateEvaluation& e, const AircraftModel& model,
            format(", PM %.3g deg", e.phase_margin_deg);
     return;
   }
-  if (explain_further_requirement(e, d, name, text)) return;
+  if (auto further = further_requirement_failure(e, d, "got")) {
+    std::tie(name, text) = *further;
+    return;
+  }
   name = "required_margin";
   text = format(
       "design margin >= %.3g (design.required_margin: the smallest normalised margin "

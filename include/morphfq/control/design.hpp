@@ -161,6 +161,7 @@ struct CandidateEvaluation {
   double throttle_margin = 10.0;
   bool throttle_met = true;  ///< throttle_margin >= 0 (true when not required)
   double throttle = NAN;     ///< the trim throttle, [0, 1] (NaN when not trimmed)
+  double elevator_rad = NAN;  ///< the trim elevator (NaN when not trimmed)
   /// requirements.elevator_reserve_deg: the trim elevator's margin (RequirementsSpec), clamped
   /// to [-10, 10]; +10 when not required.
   double elevator_margin = 10.0;
@@ -197,6 +198,15 @@ DesignOptions scenario_options(const DesignOptions& options);
 /// options.extra_penalty propagate. Precondition: validate(options) passed.
 CandidateEvaluation evaluate_candidate(const AircraftModel& model, const DesignOptions& options,
                                        const OperatingPoint& point, const DesignPoint& candidate);
+
+/// The first of the requirements judged on a candidate beyond its levels and loop margins
+/// that `e` misses, in their rank order (the command response, the bandwidth or closed-loop
+/// poles, the sampled loop, the throttle and the elevator reserve): its name (as `limiting`
+/// names it) and its rule with what `e` reached, introduced by `reached` ("best" for a
+/// search's result, "got" for one candidate judged); nothing when it meets them all. The
+/// design's failure and the schedule verification's both read it.
+std::optional<std::pair<std::string, std::string>> further_requirement_failure(
+    const CandidateEvaluation& e, const DesignOptions& o, const std::string& reached);
 
 struct LoesParameters;
 /// evaluate_candidate with the equivalent-system fit (requirements.equivalent_system)
