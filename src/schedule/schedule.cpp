@@ -575,6 +575,13 @@ FlightCategory envelope_category(const EnvelopeSpec& envelope, FlightCategory cr
   return cruise;
 }
 
+VerificationAxes verification_axes(const ScheduleOptions& o) {
+  const EnvelopeSpec& e = o.envelope;
+  const int r = o.verification_refinement;
+  return {envelope_axis(e.speed_min_m_s, e.speed_max_m_s, (e.speed_points - 1) * r + 1),
+          envelope_axis(e.altitude_min_m, e.altitude_max_m, (e.altitude_points - 1) * r + 1)};
+}
+
 std::vector<double> envelope_axis(double lower, double upper, int n) {
   std::vector<double> axis(static_cast<std::size_t>(std::max(n, 1)), lower);
   for (int k = 1; k < n; ++k) {
@@ -908,11 +915,11 @@ Verification verify_schedule(const AircraftModel& model, const ScheduleFit& fit,
   result.refinement = o.verification_refinement;
   if (!fit.ok) return result;
   result.ran = true;
-  const EnvelopeSpec& e = o.envelope;
   const int r = o.verification_refinement;
-  const int nv = (e.speed_points - 1) * r + 1, nh = (e.altitude_points - 1) * r + 1;
-  const std::vector<double> speeds = envelope_axis(e.speed_min_m_s, e.speed_max_m_s, nv);
-  const std::vector<double> altitudes = envelope_axis(e.altitude_min_m, e.altitude_max_m, nh);
+  const VerificationAxes axes = verification_axes(o);
+  const std::vector<double>& speeds = axes.speeds_m_s;
+  const std::vector<double>& altitudes = axes.altitudes_m;
+  const int nv = static_cast<int>(speeds.size()), nh = static_cast<int>(altitudes.size());
   result.points.resize(static_cast<std::size_t>(nv) * static_cast<std::size_t>(nh));
   for_each_parallel(nv * nh, o.threads, [&](int k) {
     const int i = k % nv, j = k / nv;

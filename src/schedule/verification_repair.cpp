@@ -44,11 +44,11 @@ std::function<double(const DesignPoint&)> repair_penalty(
     double weight = 0.0;
     std::optional<LoesParameters> loes;  // the last candidate's fit here: the next one's start
   };
-  const EnvelopeSpec& e = o.envelope;
   const int r = o.verification_refinement;
-  const int nv = (e.speed_points - 1) * r + 1, nh = (e.altitude_points - 1) * r + 1;
-  const std::vector<double> speeds = envelope_axis(e.speed_min_m_s, e.speed_max_m_s, nv);
-  const std::vector<double> altitudes = envelope_axis(e.altitude_min_m, e.altitude_max_m, nh);
+  const VerificationAxes axes = verification_axes(o);
+  const std::vector<double>& speeds = axes.speeds_m_s;
+  const std::vector<double>& altitudes = axes.altitudes_m;
+  const int nv = static_cast<int>(speeds.size()), nh = static_cast<int>(altitudes.size());
   std::vector<Neighbour> neighbours;
   for (int dj = -(r - 1); dj <= r - 1; ++dj) {
     for (int di = -(r - 1); di <= r - 1; ++di) {

@@ -289,6 +289,14 @@ struct ScheduleResult {
 /// The grid of the envelope: n values from lower to upper (n = 1: the lower end).
 std::vector<double> envelope_axis(double lower, double upper, int n);
 
+/// The verification's finer grid: each grid cell split into verification_refinement intervals
+/// per axis, (speed_points - 1) r + 1 speeds and (altitude_points - 1) r + 1 altitudes; point
+/// k of Verification::points is (speeds[k % speeds.size()], altitudes[k / speeds.size()]).
+struct VerificationAxes {
+  std::vector<double> speeds_m_s, altitudes_m;
+};
+VerificationAxes verification_axes(const ScheduleOptions& o);
+
 /// Designs every grid point (continuation, threads), fits the schedule, verifies it and
 /// flies the transition. Validates the options (InputError). Physics never throws: a grid
 /// point without a Level-1 design, a missing fit or a diverged transition is in the result.
