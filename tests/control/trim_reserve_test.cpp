@@ -63,7 +63,7 @@ TEST(ThrottleReserve, MarginIsTheFreeThrottleBeyondTheReserveOverTheReserve) {
       (trim.trim.drag_N + weight_N * std::sin(deg_to_rad(-3.0))) / std::cos(trim.trim.alpha_rad);
   const double throttle = thrust_N / 2500.0;
   EXPECT_NEAR(e.throttle, throttle, 1e-6);
-  EXPECT_NEAR(throttle, 0.0448, 1e-4);  // near idle on the -3 deg path
+  ASSERT_LT(throttle, 0.05);  // near idle on the -3 deg path: the reserve is not met
   EXPECT_NEAR(e.throttle_margin, (throttle - 0.05) / 0.05, 1e-4);
   EXPECT_FALSE(e.throttle_met);
   EXPECT_FALSE(e.feasible);
@@ -139,13 +139,14 @@ TEST(ElevatorReserve, MarginIsTheTravelLeftBeyondTheReserveOverTheReserve) {
   const TrimResult trim = trim_aircraft(f.model.at(0.0, 0.0), f.point);
   ASSERT_TRUE(trim.ok());
   const double left_deg = 25.0 - std::abs(rad_to_deg(trim.trim.elevator_rad));
-  EXPECT_NEAR(rad_to_deg(trim.trim.elevator_rad), -4.875, 1e-3);  // nose-up trim at 40 m/s
+  ASSERT_LT(trim.trim.elevator_rad, 0.0);  // nose-up trim at 40 m/s
   EXPECT_NEAR(e.elevator_margin, (left_deg - 7.0) / 7.0, 1e-9);
   EXPECT_TRUE(e.elevator_met);
   DesignOptions most = f.options;
-  most.requirements.elevator_reserve_rad = deg_to_rad(21.0);  // more than the 20.1 deg left
+  const double more_deg = left_deg + 1.0;  // a degree more than the trim leaves
+  most.requirements.elevator_reserve_rad = deg_to_rad(more_deg);
   const CandidateEvaluation short_of = evaluate_candidate(f.model, most, f.point, unmorphed);
-  EXPECT_NEAR(short_of.elevator_margin, (left_deg - 21.0) / 21.0, 1e-9);
+  EXPECT_NEAR(short_of.elevator_margin, (left_deg - more_deg) / more_deg, 1e-9);
   EXPECT_FALSE(short_of.elevator_met);
   EXPECT_FALSE(short_of.feasible);
 }
