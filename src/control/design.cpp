@@ -1224,43 +1224,28 @@ std::string limiting_name(const CandidateEvaluation& e, const ClosedLoopResult& 
   if (e.equivalent_system_margin <= smallest && o.requirements.equivalent_system) {
     name = "equivalent_system";
   }
-  if (e.decay_margin < smallest) {
-    smallest = e.decay_margin;
-    name = "decay_rate";
-  }
+  // A later requirement names the margin only when strictly smaller.
+  const auto consider = [&](double margin, const char* requirement) {
+    if (margin < smallest) {
+      smallest = margin;
+      name = requirement;
+    }
+  };
+  consider(e.decay_margin, "decay_rate");
   if (o.require_loop_margins) {
-    if (e.gain_margin_normalised < smallest) {
-      smallest = e.gain_margin_normalised;
-      name = "gain_margin";
-    }
-    if (e.phase_margin_normalised < smallest) {
-      smallest = e.phase_margin_normalised;
-      name = "phase_margin";
-    }
+    consider(e.gain_margin_normalised, "gain_margin");
+    consider(e.phase_margin_normalised, "phase_margin");
   }
-  for (int k = 0; k < kCommandMarginCount; ++k) {
-    if (tracks_command(o) && e.command_margins[k] < smallest) {
-      smallest = e.command_margins[k];
-      name = kCommandMarginNames[k];
+  if (tracks_command(o)) {
+    for (int k = 0; k < kCommandMarginCount; ++k) {
+      consider(e.command_margins[k], kCommandMarginNames[k]);
     }
   }
-  if (e.bandwidth_margin < smallest) {
-    smallest = e.bandwidth_margin;
-    name = "bandwidth";
-  }
-  if (e.pole_margin < smallest) {
-    smallest = e.pole_margin;
-    name = "closed_loop_poles";
-  }
-  if (e.sampled_loop_margin < smallest) {
-    smallest = e.sampled_loop_margin;
-    name = "sampled_loop";
-  }
-  if (e.throttle_margin < smallest) {
-    smallest = e.throttle_margin;
-    name = "throttle_reserve";
-  }
-  if (e.elevator_margin < smallest) name = "elevator_reserve";
+  consider(e.bandwidth_margin, "bandwidth");
+  consider(e.pole_margin, "closed_loop_poles");
+  consider(e.sampled_loop_margin, "sampled_loop");
+  consider(e.throttle_margin, "throttle_reserve");
+  consider(e.elevator_margin, "elevator_reserve");
   return name;
 }
 
